@@ -142,6 +142,28 @@ class MoundInitial(StrictModel):
         return generators.mound_initial(desired, self.pe, own, self.bumps, self.min_cover)
 
 
+class RakedInitial(StrictModel):
+    """The desired profile under a thin cover, raked across the grading line: the surface a
+    finishing pass meets after the bulk has been graded off, or sand raked loose before a run."""
+
+    kind: Literal["raked"]
+    cover: Length = Field(gt=0, description="material above the desired profile between the grooves (m)")
+    groove_depth: Length = Field(gt=0, description="depth of a groove below the cover (m)")
+    groove_width: Length = Field(0.01, gt=0, description="width of a groove at the surface (m)")
+    groove_spacing: Length = Field(0.025, gt=0, description="distance between groove centres, the tine pitch (m)")
+
+    @model_validator(mode="after")
+    def _grooves_fit(self):
+        if self.groove_width > self.groove_spacing:
+            raise ValueError("groove_width must not exceed groove_spacing")
+        return self
+
+    def profile(self, desired: Profile, seed: int) -> Profile:
+        return generators.raked_initial(
+            desired, self.cover, self.groove_depth, self.groove_width, self.groove_spacing
+        )
+
+
 class PointsInitial(StrictModel):
     """Explicit initial control points ``[[x, z], ...]`` (may violate Assumption 1)."""
 
@@ -153,5 +175,5 @@ class PointsInitial(StrictModel):
 
 
 InitialSpec = Annotated[
-    OffsetInitial | LevelInitial | MoundInitial | PointsInitial, Field(discriminator="kind")
+    OffsetInitial | LevelInitial | MoundInitial | RakedInitial | PointsInitial, Field(discriminator="kind")
 ]

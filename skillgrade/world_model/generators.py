@@ -14,7 +14,9 @@ profile error, the paper's "initial PE of approximately 5.5 cm":
 
 - :func:`offset_initial`: the desired profile raised by the PE;
 - :func:`level_initial`: a level surface, as sand smoothed by hand above the target;
-- :func:`mound_initial`: the desired profile plus a seeded smooth mound, scaled to the PE.
+- :func:`mound_initial`: the desired profile plus a seeded smooth mound, scaled to the PE;
+- :func:`raked_initial`: the desired profile under a thin cover, raked across the grading line
+  (the grooves may dip below the desired profile by less than a hand-arranged surface's tolerance).
 
 Every generator samples at caller-given positions ``x_m`` (m) and returns heights in m.
 """
@@ -160,3 +162,31 @@ def mound_initial(
     a, b, c = np.mean(bumps**2), 2 * min_cover_m * np.mean(bumps), min_cover_m**2 - initial_pe_m**2
     scale = (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)
     return Profile(x, desired.z_m + min_cover_m + scale * bumps)
+
+
+def raked_initial(
+    desired: Profile, cover_m: float, groove_depth_m: float, groove_width_m: float, groove_spacing_m: float
+) -> Profile:
+    """The desired profile under a cover of ``cover_m`` (m), with rake grooves across the grading line.
+
+    A rake drawn across the line leaves parallel grooves ``groove_spacing_m`` (m) apart (the tine
+    pitch), the first half a pitch from the profile's start, as many as fit whole. Each groove is
+    ``groove_width_m`` (m) wide at the surface and ``groove_depth_m`` (m) deep below the cover: a
+    flat bottom half as wide, and straight flanks. A groove deeper than the cover dips below the
+    desired profile.
+
+    Raises:
+        ValueError: when a size is not positive, or the grooves are wider than their pitch.
+    """
+    if min(cover_m, groove_depth_m, groove_width_m, groove_spacing_m) <= 0:
+        raise ValueError("cover, groove depth, width and spacing must be positive")
+    if groove_width_m > groove_spacing_m:
+        raise ValueError(f"grooves {groove_width_m} m wide do not fit a pitch of {groove_spacing_m} m")
+    x = desired.x_m
+    count = int((desired.length_m - groove_spacing_m / 2 - groove_width_m / 2) // groove_spacing_m) + 1
+    centres = x[0] + groove_spacing_m * (0.5 + np.arange(max(count, 0)))
+    half = groove_width_m / 2
+    # depth fraction: 1 over the flat bottom (|x - c| <= w/4), falling linearly to 0 at |x - c| = w/2
+    nearest = np.min(np.abs(x[:, None] - centres[None, :]), axis=1, initial=np.inf)
+    fraction = np.clip((half - nearest) / (half / 2), 0.0, 1.0)
+    return Profile(x, desired.z_m + cover_m - groove_depth_m * fraction)

@@ -99,6 +99,18 @@ def test_desired_above_initial_is_refused_for_subtractive_skills():
     assert issue.path == "initial" and "Assumption 1" in issue.message and "only removes" in issue.message
 
 
+def test_raked_grooves_may_dip_below_the_desired_profile_within_the_tolerance_only():
+    raked = "{kind: raked, cover: 4 mm, groove_depth: %s, groove_width: 1 cm, groove_spacing: 2.5 cm}"
+    parse_task(VALID.replace("{kind: level, pe: 5.5 cm}", raked % "5.5 mm"))  # 1.5 mm below: accepted
+    issue = only(VALID.replace("{kind: level, pe: 5.5 cm}", raked % "7 mm"))
+    assert issue.path == "initial" and "3.0 mm below" in issue.message and "Assumption 1" in issue.message
+
+
+def test_raked_grooves_wider_than_their_pitch_are_refused_on_the_block():
+    issue = only(VALID.replace("{kind: level, pe: 5.5 cm}", "{kind: raked, cover: 4 mm, groove_depth: 3 mm, groove_width: 3 cm}"))
+    assert issue.path.startswith("initial") and "groove_width" in issue.message
+
+
 def test_profile_outside_the_box_is_refused():
     issue = only(VALID.replace("[12.5 cm, 72.5 cm]", "[12.5 cm, 90 cm]"))
     assert issue.path == "desired" and "outside the box" in issue.message

@@ -69,3 +69,25 @@ def test_mound_is_seeded():
     desired = gen.flat_profile(X, 0.1)
     assert gen.mound_initial(desired, 0.05, seed=2) == gen.mound_initial(desired, 0.05, seed=2)
     assert gen.mound_initial(desired, 0.05, seed=2) != gen.mound_initial(desired, 0.05, seed=3)
+
+
+def test_raked_grooves_sit_a_pitch_apart_below_the_cover():
+    desired = gen.flat_profile(np.linspace(0.25, 0.50, 1001), 0.1)  # 0.25 mm samples
+    raked = gen.raked_initial(desired, cover_m=0.004, groove_depth_m=0.0055, groove_width_m=0.01, groove_spacing_m=0.025)
+    assert raked.z_m.max() == pytest.approx(0.104) and raked.z_m.min() == pytest.approx(0.0985)
+    bottom = np.isclose(raked.z_m, 0.0985)
+    starts = desired.x_m[np.flatnonzero(np.diff(bottom.astype(int)) == 1) + 1]
+    assert starts.size == 10  # 25 cm of bed, a groove every 2.5 cm, the first half a pitch in
+    assert np.diff(starts) == pytest.approx(0.025, abs=3e-4)
+    assert starts[0] == pytest.approx(0.25 + 0.0125 - 0.0025, abs=3e-4)  # flat bottom: half the width
+    lowered = raked.z_m < 0.104 - 1e-12
+    # each groove is 1 cm wide: 39 samples 0.25 mm apart strictly inside its edges
+    assert lowered.sum() == 10 * 39
+
+
+def test_raked_initial_refuses_grooves_wider_than_their_pitch():
+    desired = gen.flat_profile(X, 0.1)
+    with pytest.raises(ValueError, match="do not fit"):
+        gen.raked_initial(desired, 0.004, 0.005, 0.03, 0.025)
+    with pytest.raises(ValueError, match="positive"):
+        gen.raked_initial(desired, 0.004, 0.0, 0.01, 0.025)
