@@ -9,6 +9,10 @@ trailing edge at a fixed 45 deg, 30 mm/s, no adaptation. Prints median microseco
 step (one ``SandBox.step`` call) and per camera frame (capture + processing), the force statistics
 of the pass, and as the LAST line a JSON object with ``pass_realtime_factor`` = simulated seconds
 per wall-clock second of the pass (steps only; the end-of-pass relaxation is timed separately).
+
+It also prints the median time of the loose-flow sweep inside a step (one per sub-step, timed by
+wrapping ``relax_loose_sweep`` where the sandbox calls it) against the step budget of a 100x
+pass: at ``--rate-hz`` 50 a whole step must take at most 200 us.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ import numpy as np
 
 from skillgrade.perception.depth_to_heightmap import DepthToHeightMap
 from skillgrade.sim.camera import DepthCamera
+from skillgrade.sim import sandbox as sandbox_module
 from skillgrade.sim.materials import PRESETS
 from skillgrade.sim.sandbox import SandBox
 from skillgrade.world_model.generators import natural_cubic_spline
@@ -60,6 +65,15 @@ def main() -> None:
     dt = 1.0 / args.rate_hz
     v = args.speed_mm_s / 1000.0
     theta = math.radians(45.0)
+    sweep_us = []
+    sweep = sandbox_module.relax_loose_sweep
+
+    def timed_sweep(*a, **k):
+        t0 = time.perf_counter()
+        sweep(*a, **k)
+        sweep_us.append((time.perf_counter() - t0) * 1e6)
+
+    sandbox_module.relax_loose_sweep = timed_sweep
     box.begin_pass(0)
     step_us, forces, xs, piles = [], [], [], []
     x = float(xk[0])
@@ -74,6 +88,7 @@ def main() -> None:
         piles.append(box.last_breakdown.pile_mass_kg)
         x += v * dt
     wall = time.perf_counter() - t_pass
+    sandbox_module.relax_loose_sweep = sweep
     sim = len(step_us) * dt
     t0 = time.perf_counter()
     box.end_pass()
@@ -99,6 +114,9 @@ def main() -> None:
     print(f"pass: S2, 45 deg fixed, {args.speed_mm_s:.0f} mm/s, {args.rate_hz:.0f} Hz steps, "
           f"initial level {level * 100:.2f} cm ({args.initial_rms_cm} cm RMS above desired)")
     print(f"median physics step: {np.median(step_us):.0f} us ({len(step_us)} steps)")
+    budget_us = 1e6 / (100 * args.rate_hz)
+    print(f"median loose-flow sweep in a step: {np.median(sweep_us):.0f} us ({len(sweep_us)} sweeps); "
+          f"a 100x pass allows {budget_us:.0f} us for the whole step")
     print(f"median camera frame: capture {np.median(cap_us):.0f} us + processing {np.median(proc_us):.0f} us")
     print(f"end_pass full relaxation: {end_pass_s:.2f} s; mass relative error {mass_err:.1e}")
     print(f"force |F| in contact (N): median {np.median(contact):.1f}, p10 {np.percentile(contact, 10):.1f}, "
@@ -109,6 +127,8 @@ def main() -> None:
         "step_rate_hz": args.rate_hz,
         "speed_mm_s": args.speed_mm_s,
         "median_step_us": round(float(np.median(step_us)), 1),
+        "median_sweep_us": round(float(np.median(sweep_us)), 1),
+        "step_budget_100x_us": round(budget_us, 1),
         "median_camera_capture_us": round(float(np.median(cap_us)), 1),
         "median_camera_processing_us": round(float(np.median(proc_us)), 1),
         "end_pass_s": round(end_pass_s, 3),

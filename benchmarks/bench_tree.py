@@ -2,9 +2,13 @@
 
 Prints the median and p99 wall time of one tick of the grading pass subtree (read sensors -> speed
 rule -> insertion rule -> angle rule -> Ruckig + IK -> command) on the simulated arm in free space,
-so that the tree's own cost is measured without the sand physics; then, unless ``--cycle-only``,
-runs ``tasks/default.yaml`` end to end and reports its ``realtime_factor``. Last line: a JSON object
-with ``tick_median_us``, ``tick_p99_us`` and ``default_realtime_factor``.
+so that the tree's own cost is measured without the sand physics; then the same subtree with every
+leaf's ``update`` replaced by one returning its last status, which is what py_trees itself costs
+per tick (the floor no rule can go below); then, unless ``--cycle-only``, runs
+``tasks/default.yaml`` end to end and reports its ``realtime_factor`` against the budget of a
+100x run (a whole control cycle, physics included, in 1 / (100 f) s). Last line: a JSON object
+with ``tick_median_us``, ``tick_p99_us``, ``hollow_tick_median_us`` and
+``default_realtime_factor``.
 
     .venv/bin/python benchmarks/bench_tree.py [--cycles 2000] [--cycle-only]
 """
@@ -40,7 +44,8 @@ from skillgrade.world_model.tool import ToolPose
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def pass_tick_times_us(cycles: int) -> np.ndarray:
+def pass_tick_times_us(cycles: int, hollow: bool = False) -> np.ndarray:
+    """Wall time (us) of each tick of the grading pass subtree; ``hollow``: with no-op leaves."""
     task = load_task(ROOT / "tasks" / "default.yaml")
     desired, initial = task.desired_profile(), task.initial_profile()
     arm_model = load_arm(task.robot.model, tool=task.tool_geometry())
@@ -60,6 +65,10 @@ def pass_tick_times_us(cycles: int) -> np.ndarray:
     grading_pass = next(node for node in grading.iterate() if node.name == "pass")
     ReadSensors(arm, arm_model, log_force=False).tick_once()  # as the approach's last cycle did
     grading_pass.tick_once()  # first tick builds the theta_max table of the pass: not a cycle
+    if hollow:
+        for leaf in grading_pass.iterate():
+            if not leaf.children:
+                leaf.update = lambda status=leaf.status: status
     gc.collect()
     gc.freeze()  # as the runner does before its tick loop
     times = []
@@ -93,11 +102,15 @@ def main() -> None:
     times = pass_tick_times_us(args.cycles)
     median, p99 = float(np.median(times)), float(np.percentile(times, 99))
     print(f"pass subtree tick: {times.size} cycles, median {median:.0f} us, p99 {p99:.0f} us")
+    hollow = float(np.median(pass_tick_times_us(args.cycles, hollow=True)))
+    print(f"the same subtree with no-op leaves (py_trees alone): median {hollow:.0f} us")
     factor = None if args.cycle_only else default_run_realtime_factor()
     if factor is not None:
-        print(f"default task: {factor:.1f}x real time")
+        rate_hz = load_task(ROOT / "tasks" / "default.yaml").robot.control_rate
+        print(f"default task: {factor:.1f}x real time; 100x at {rate_hz:.0f} Hz allows "
+              f"{1e6 / (100 * rate_hz):.0f} us per control cycle, physics included")
     print(json.dumps({"tick_median_us": round(median, 1), "tick_p99_us": round(p99, 1),
-                      "default_realtime_factor": factor}))
+                      "hollow_tick_median_us": round(hollow, 1), "default_realtime_factor": factor}))
 
 
 if __name__ == "__main__":
