@@ -25,6 +25,10 @@ from skillgrade.skills.grading.params import InsertionParams
 from skillgrade.world_model.blackboard import BoardAccess
 
 
+#: Half the base (m) of the desired slope's central difference: under the grid's cell.
+SLOPE_STEP_M = 1e-3
+
+
 def alpha_of_force(force_n: float, params: InsertionParams) -> tuple[float, str]:
     """Fig. 3: the blend factor alpha and the zone name for the force magnitude ``force_n`` (N)."""
     limit = params.force_limit
@@ -39,9 +43,13 @@ def alpha_of_force(force_n: float, params: InsertionParams) -> tuple[float, str]
 
 
 def insertion_command(
-    z_tool_m: float, z_desired_m: float, force_n: float, params: InsertionParams
+    z_tool_m: float, z_desired_m: float, force_n: float, params: InsertionParams, desired_rate_m_s: float = 0.0
 ) -> keys.InsertionCommand:
-    """Eq. (3)-(4) for the tool at ``z_tool_m`` (m) over desired height ``z_desired_m`` (m)."""
+    """Eq. (3)-(4) for the tool at ``z_tool_m`` (m) over desired height ``z_desired_m`` (m).
+
+    ``desired_rate_m_s`` (m/s) is how fast the desired height moves under the advancing tool
+    (progress speed times the desired slope); with ``params.feedforward`` it is added to eq. (3),
+    weighted as the setpoint follows z_des (alpha; fully below the desired height)."""
     if params.mode == "fixed":
         alpha, zone = 1.0, "fixed"
     else:
@@ -50,6 +58,8 @@ def insertion_command(
         return keys.InsertionCommand(z_tool_m, params.retreat_speed, 0.0, zone)
     setpoint = z_desired_m if z_desired_m >= z_tool_m else z_tool_m + alpha * (z_desired_m - z_tool_m)
     v_z = params.gain * (setpoint - z_tool_m)
+    if params.feedforward:
+        v_z += (1.0 if z_desired_m >= z_tool_m else alpha) * desired_rate_m_s
     v_z = max(-params.max_vertical_speed, min(params.max_vertical_speed, v_z))
     return keys.InsertionCommand(setpoint, v_z, alpha, zone)
 
@@ -65,12 +75,18 @@ class InsertionRule(py_trees.behaviour.Behaviour):
         super().__init__(name)
         self.params = params
         self.board = BoardAccess(
-            name, read=(keys.TOOL_STATE, keys.FORCE, keys.PASS_PLAN), write=(keys.INSERTION,)
+            name, read=(keys.TOOL_STATE, keys.FORCE, keys.PASS_PLAN, keys.PROGRESS_SPEED), write=(keys.INSERTION,)
         )
 
     def update(self) -> py_trees.common.Status:
         pose = self.board.get(keys.TOOL_STATE).pose
-        z_des = self.board.get(keys.PASS_PLAN).target.height_at(pose.x_m)
+        target = self.board.get(keys.PASS_PLAN).target
+        x = pose.x_m
+        z_des = target.height_at(x)
         force = self.board.get(keys.FORCE).magnitude_n
-        self.board.set(keys.INSERTION, insertion_command(pose.z_m, z_des, force, self.params))
+        rate = 0.0
+        if self.params.feedforward:
+            slope = (target.height_at(x + SLOPE_STEP_M) - target.height_at(x - SLOPE_STEP_M)) / (2 * SLOPE_STEP_M)
+            rate = self.board.get(keys.PROGRESS_SPEED) * slope
+        self.board.set(keys.INSERTION, insertion_command(pose.z_m, z_des, force, self.params, rate))
         return py_trees.common.Status.SUCCESS

@@ -46,6 +46,11 @@ class InsertionParams(StrictModel):
         0.01, gt=0, description="upward tool speed in the limit zone, F > F_lim (m/s)"
     )
     max_vertical_speed: Speed = Field(0.03, gt=0, description="bound on |v_z| (m/s)")
+    feedforward: bool = Field(
+        False,
+        description=("add the desired height's rate under the progress speed to eq. (3) (not in the "
+                     "paper, which suggests higher gains for steep rises, Sec. V-B)"),
+    )
 
     @model_validator(mode="after")
     def _zones_ordered(self) -> InsertionParams:
