@@ -5,16 +5,22 @@ does: the local error e = z_mes - z_des, with z_mes the world model's measured p
 selects the progress speed from Table I (< 2 mm: 5 mm/s; 2-5 mm: 10; 5-10 mm: 20; > 10 mm: 30).
 A negative error (material below the desired profile) takes the slowest band. ``mode: fixed``
 holds one speed (the paper's 5 mm/s and 3 cm/s comparisons, Table III).
+
+Not in the paper, off by default: ``max_climb_rate`` caps the speed where the desired profile
+just ahead is steep, so that the height the tool must follow moves no faster than its vertical
+motion can (at 30 mm/s a 55 deg flank rises at 43 mm/s; the insertion rule's bound is 30 mm/s).
 """
 
 from __future__ import annotations
 
+import numpy as np
 import py_trees
 
 from skillgrade.behaviours import keys
 from skillgrade.skills.grading.params import SpeedParams
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess
+from skillgrade.world_model.profile import Profile
 
 
 def scheduled_speed(error_m: float, params: SpeedParams) -> float:
@@ -25,6 +31,18 @@ def scheduled_speed(error_m: float, params: SpeedParams) -> float:
         if band.below is None or error_m < band.below:
             return band.speed
     raise AssertionError("the last band is open-ended")  # guaranteed by SpeedParams
+
+
+def climb_limited_speed(speed_m_s: float, desired: Profile, x_m: float, params: SpeedParams) -> float:
+    """``speed_m_s`` (m/s) capped so that, over ``params.climb_lookahead`` (m) ahead of ``x_m`` (m),
+    the desired height moves under the advancing tool no faster than ``params.max_climb_rate``
+    (m/s): the steepest desired segment there, |dz/dx| s, bounds the speed to rate / s."""
+    xs = desired.x_m
+    first = max(int(np.searchsorted(xs, x_m)) - 1, 0)
+    stop = min(int(np.searchsorted(xs, x_m + params.climb_lookahead)) + 1, xs.size)
+    rises = np.abs(np.diff(desired.z_m[first:stop]) / np.diff(xs[first:stop]))
+    steepest = float(rises.max()) if rises.size else 0.0
+    return speed_m_s if steepest == 0.0 else min(speed_m_s, params.max_climb_rate / steepest)
 
 
 class SpeedRule(py_trees.behaviour.Behaviour):
@@ -46,5 +64,8 @@ class SpeedRule(py_trees.behaviour.Behaviour):
     def update(self) -> py_trees.common.Status:
         x = self.board.get(keys.TOOL_STATE).pose.x_m
         error = self.board.get(wm.MEASURED_PROFILE).height_at(x) - self.board.get(wm.DESIRED_PROFILE).height_at(x)
-        self.board.set(keys.PROGRESS_SPEED, float(scheduled_speed(error, self.params)))
+        speed = scheduled_speed(error, self.params)
+        if self.params.max_climb_rate is not None:
+            speed = climb_limited_speed(speed, self.board.get(wm.DESIRED_PROFILE), x, self.params)
+        self.board.set(keys.PROGRESS_SPEED, float(speed))
         return py_trees.common.Status.SUCCESS

@@ -9,6 +9,11 @@ per pass (robot.angle_bounds.ThetaMaxTable) and read per cycle. By the time the 
 material behind it in its track has been graded: the table is computed on the measured map with
 the track lowered to the pass's target profile, while the material beside the track keeps its
 measured height (the forearm passes over it).
+
+Not in the paper, off by default: with an ``anticipation`` time the lower bound is also theta_min
+where the tool will be that long ahead at the progress speed, because the plate turns in finite
+time (Ruckig's angle limits take 0.41-0.62 s to turn it 5-15 deg from rest) and a plate still
+turning up towards a rising flank cuts into it.
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ from skillgrade.robot.models import ArmModel
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess
 from skillgrade.world_model.heightmap import HeightMap
+from skillgrade.world_model.profile import Profile
 from skillgrade.world_model.tool import ToolGeometry
 
 #: Spacing of the theta_max table along the line (m): a fraction of the tool length.
@@ -43,12 +49,17 @@ def graded_track(height_map: HeightMap, plan: keys.PassPlan, width_m: float) -> 
 class PassAngleBounds:
     """(theta_min, theta_max) for the tool's measured state, rebuilt for every pass plan."""
 
-    def __init__(self, arm: ArmModel, ik: DlsIk, tool: ToolGeometry, cap_rad: float) -> None:
+    def __init__(
+        self, arm: ArmModel, ik: DlsIk, tool: ToolGeometry, cap_rad: float, anticipation_s: float | None = None
+    ) -> None:
         self.arm = arm
         self.ik = ik
         self.tool = tool
         self.cap_rad = cap_rad
-        self.board = BoardAccess("angle bounds", read=(wm.DESIRED_PROFILE, wm.MEASURED_HEIGHT_MAP, keys.PASS_PLAN))
+        self.anticipation_s = anticipation_s
+        self.board = BoardAccess(
+            "angle bounds", read=(wm.DESIRED_PROFILE, wm.MEASURED_HEIGHT_MAP, keys.PASS_PLAN, keys.PROGRESS_SPEED)
+        )
         self._plan: keys.PassPlan | None = None
         self._table: ThetaMaxTable | None = None
 
@@ -62,7 +73,18 @@ class PassAngleBounds:
             graded = graded_track(self.board.get(wm.MEASURED_HEIGHT_MAP), plan, self.tool.width_m)
             self._table = ThetaMaxTable.build(self.arm, graded, path, plan.y_m, self.cap_rad, ik=self.ik)
         pose = state.pose
-        # A tool a hair below the desired height must not read as a steep theta_min: the plate's
-        # reference is the higher of the two.
-        z = max(pose.z_m, desired.height_at(pose.x_m))
-        return theta_min(desired, pose.x_m, self.tool, z_m=z), self._table.at(pose.x_m)
+        ahead_m = 0.0 if self.anticipation_s is None else self.board.get(keys.PROGRESS_SPEED) * self.anticipation_s
+        return anticipated_theta_min(desired, self.tool, pose.x_m, pose.z_m, ahead_m), self._table.at(pose.x_m)
+
+
+def anticipated_theta_min(desired: Profile, tool: ToolGeometry, x_m: float, z_m: float, ahead_m: float) -> float:
+    """theta_min (rad) for p_control at (``x_m``, ``z_m``) (m), and where it will be ``ahead_m`` (m)
+    further at the same height if that demands more (the larger of the two)."""
+    low = _theta_min_at(desired, tool, x_m, z_m)
+    return low if ahead_m <= 0 else max(low, _theta_min_at(desired, tool, x_m + ahead_m, z_m))
+
+
+def _theta_min_at(desired: Profile, tool: ToolGeometry, x_m: float, z_m: float) -> float:
+    # A tool a hair below the desired height must not read as a steep theta_min: the plate's
+    # reference is the higher of the two.
+    return theta_min(desired, x_m, tool, z_m=max(z_m, desired.height_at(x_m)))

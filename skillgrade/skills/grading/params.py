@@ -17,7 +17,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from skillgrade.skills.base import StrictModel
-from skillgrade.units import Angle, Force, Fraction, Gain, Length, Speed
+from skillgrade.units import Angle, Force, Fraction, Gain, Length, Speed, Time
 
 
 class InsertionParams(StrictModel):
@@ -77,6 +77,13 @@ class AngleParams(StrictModel):
         math.radians(60), gt=0, le=math.pi / 2, description="the paper's imposed cap on theta (rad)"
     )
     fixed_angle: Angle | None = Field(None, gt=0, lt=math.pi / 2, description="theta in fixed mode (rad)")
+    anticipation: Time | None = Field(
+        None,
+        gt=0,
+        description=("also bound theta by theta_min where the tool will be this long ahead at the "
+                     "progress speed (s), as the plate turns in finite time; none: at the tool only "
+                     "(not in the paper)"),
+    )
 
     @model_validator(mode="after")
     def _fixed_needs_angle(self) -> AngleParams:
@@ -106,6 +113,14 @@ class SpeedParams(StrictModel):
     mode: Literal["adaptive", "fixed"] = "adaptive"
     table: tuple[SpeedBand, ...] = Field(TABLE_I, min_length=1, description="Table I rows, ascending")
     fixed_speed: Speed | None = Field(None, gt=0, description="progress speed in fixed mode (m/s)")
+    max_climb_rate: Speed | None = Field(
+        None,
+        gt=0,
+        description=("cap the progress speed so that the desired height within climb_lookahead "
+                     "ahead moves under the tool no faster than this (m/s); none: Table I alone "
+                     "(not in the paper)"),
+    )
+    climb_lookahead: Length = Field(0.02, gt=0, description="how far ahead the climb cap looks (m)")
 
     @model_validator(mode="after")
     def _table_well_formed(self) -> SpeedParams:

@@ -78,7 +78,8 @@ def build_pass(
             SpeedRule(params.speed),
             *in_cycle,
             InsertionRule(params.insertion),
-            AngleRule(params.angle, PassAngleBounds(ctx.arm, ctx.ik, ctx.tool, params.angle.max_angle)),
+            AngleRule(params.angle, PassAngleBounds(
+                ctx.arm, ctx.ik, ctx.tool, params.angle.max_angle, params.angle.anticipation)),
             TrackRules(ctx.robot, ctx.ik, ctx.dt_s, ctx.motion_limits),
         ],
     )
