@@ -30,7 +30,8 @@ class CollapseEvent(_Record):
     Attributes:
         iteration: the pass (``begin_pass`` argument) it happened in.
         cause: ``"intact_failure"`` (intact face above its stable height) or ``"graded_inflow"``
-            (relaxation flow onto cells the plate's trailing edge had already graded).
+            (relaxation flow onto cells the plate's trailing edge had already graded, deeper than
+            the box's ``inflow_depth_m`` over most of the track's width).
         x_min_m, x_max_m: box-frame x range of the affected cells (m).
         volume_m3: volume that failed or flowed in (m^3).
     """
@@ -116,15 +117,17 @@ def runs_of(mask) -> list[tuple[int, int]]:
 
 
 def collapse_events(
-    iteration: int, grid: GridSpec, per_cause: dict[str, np.ndarray], threshold_m3: float
+    iteration: int, grid: GridSpec, per_cause: dict[str, np.ndarray], threshold_m3: float, min_depth_m: float = 0.0
 ) -> list[CollapseEvent]:
     """The collapses of one pass: for each cause, every run of grid columns with material
-    (``(ny, nx)`` thickness per cell, m) whose volume reaches ``threshold_m3`` (m^3)."""
+    (``(rows, nx)`` thickness per cell, m) whose median over the rows exceeds ``min_depth_m`` (m),
+    if the run's volume reaches ``threshold_m3`` (m^3)."""
     x, half = grid.x_centres_m, grid.cell_m / 2
     events = []
     for cause, per_cell in per_cause.items():
         column = per_cell.sum(axis=0) * grid.cell_area_m2
-        for a, b in runs_of(column > 1e-12):
+        present = (column > 1e-12) & (np.median(per_cell, axis=0) > min_depth_m)
+        for a, b in runs_of(present):
             volume = float(column[a:b].sum())
             if volume >= threshold_m3:
                 events.append(CollapseEvent(iteration, cause, float(x[a] - half), float(x[b - 1] + half), volume))
@@ -151,17 +154,21 @@ def accumulation_shift_events(
 def pass_events(
     iteration: int, grid: GridSpec, surface_m: np.ndarray, pre_pass_m: np.ndarray, graded: np.ndarray,
     graded_m: np.ndarray, failed_m: np.ndarray, band_rows: slice | None,
-    collapse_threshold_m3: float, shift_threshold_m: float,
+    collapse_threshold_m3: float, shift_threshold_m: float, inflow_depth_m: float,
 ) -> tuple[list[CollapseEvent], list[AccumulationShiftEvent]]:
     """The ground truth of one settled pass, from ``(ny, nx)`` maps (m): the surface now and before
     the pass, the cells the trailing edge left (``graded``) with their height then, and the intact
-    thickness that failed. ``band_rows``: the worked track (None: no accumulation shift logged)."""
-    inflow = np.where(graded, np.maximum(surface_m - graded_m, 0.0), 0.0)
-    collapses = collapse_events(
-        iteration, grid, {"intact_failure": failed_m, "graded_inflow": inflow}, collapse_threshold_m3
-    )
+    thickness that failed. ``band_rows``: the worked track (None: the plate never touched, so
+    nothing was graded). Inflow counts as a collapse where it is deeper than ``inflow_depth_m`` (m)
+    over most of the track's width (its median across the track): a slope that fails into the
+    track covers it, while the side spill that slides back along the track's edges does not."""
+    collapses = collapse_events(iteration, grid, {"intact_failure": failed_m}, collapse_threshold_m3)
     if band_rows is None:
         return collapses, []
+    inflow = np.where(graded, np.maximum(surface_m - graded_m, 0.0), 0.0)[band_rows]
+    collapses += collapse_events(
+        iteration, grid, {"graded_inflow": inflow}, collapse_threshold_m3, min_depth_m=inflow_depth_m
+    )
     # Left by the edge above the pre-pass surface and still there after the relaxation; what came
     # above the edge's height afterwards is inflow (a collapse), not counted again.
     kept = np.minimum(surface_m, graded_m) - pre_pass_m

@@ -71,6 +71,10 @@ class SandBox:
         window_ahead_m: extent of the relaxation window ahead of the plate (m).
         window_margin_m: extent of the window beside and behind the plate (m).
         collapse_threshold_m3: smallest volume (m^3) logged as a collapse event.
+        inflow_depth_m: least depth (m), over most of the track's width (the median across it), of
+            the material flowing back onto graded cells that counts as a collapse; shallower is
+            settling, not a failure (1 mm: above the 0.4 mm depth resolution of the paper's
+            camera, so a collapse is a change a real camera could see).
         shift_threshold_m: smallest band-mean height (m) of material the passing plate left above the
             pre-pass surface that is logged as an accumulation shift.
         tol_m: relaxation dead band (m); 10 um over a 2.5 mm cell bounds the slope error to 0.2 deg.
@@ -89,6 +93,7 @@ class SandBox:
         window_ahead_m: float = 0.10,
         window_margin_m: float = 0.03,
         collapse_threshold_m3: float = 5e-6,
+        inflow_depth_m: float = 1e-3,
         shift_threshold_m: float = 2e-3,
         tol_m: float = 1e-5,
         failure_interval_s: float = 0.1,
@@ -100,6 +105,7 @@ class SandBox:
         self.window_ahead_m = float(window_ahead_m)
         self.window_margin_m = float(window_margin_m)
         self.collapse_threshold_m3 = float(collapse_threshold_m3)
+        self.inflow_depth_m = float(inflow_depth_m)
         self.shift_threshold_m = float(shift_threshold_m)
         self.tol_m = float(tol_m)
         self.failure_interval_s = float(failure_interval_s)
@@ -205,7 +211,7 @@ class SandBox:
             collapses, shifts = pass_events(
                 self.iteration, self.grid, self._intact + self._loose, self._pre_pass, self._graded,
                 self._graded_h, self._failed, self._worked_rows, self.collapse_threshold_m3,
-                self.shift_threshold_m,
+                self.shift_threshold_m, self.inflow_depth_m,
             )
             self.ground_truth.collapses += collapses
             self.ground_truth.accumulation_shifts += shifts
