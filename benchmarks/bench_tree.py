@@ -99,9 +99,13 @@ def main() -> None:
     parser.add_argument("--cycles", type=int, default=2000)
     parser.add_argument("--cycle-only", action="store_true")
     args = parser.parse_args()
-    times = pass_tick_times_us(args.cycles)
+    # One pass in free space lasts about 600 cycles: repeat it until the p99 rests on enough of them.
+    runs = [pass_tick_times_us(args.cycles)]
+    while sum(r.size for r in runs) < args.cycles:
+        runs.append(pass_tick_times_us(args.cycles))
+    times = np.concatenate(runs)
     median, p99 = float(np.median(times)), float(np.percentile(times, 99))
-    print(f"pass subtree tick: {times.size} cycles, median {median:.0f} us, p99 {p99:.0f} us")
+    print(f"pass subtree tick: {times.size} cycles over {len(runs)} passes, median {median:.0f} us, p99 {p99:.0f} us")
     hollow = float(np.median(pass_tick_times_us(args.cycles, hollow=True)))
     print(f"the same subtree with no-op leaves (py_trees alone): median {hollow:.0f} us")
     factor = None if args.cycle_only else default_run_realtime_factor()
