@@ -16,6 +16,25 @@ import numpy as np
 from skillgrade.world_model.heightmap import GridSpec
 
 
+@dataclass(frozen=True)
+class EventThresholds:
+    """What the ground-truth log counts as an event.
+
+    Attributes:
+        collapse_volume_m3: smallest volume (m^3) logged as a collapse.
+        inflow_depth_m: least depth (m), over most of the track's width (the median across it), of
+            the material flowing back onto graded cells that counts as a collapse; shallower is
+            settling, not a failure (1 mm: above the 0.4 mm depth resolution of the paper's
+            camera, so a collapse is a change a real camera could see).
+        shift_height_m: smallest band-mean height (m) of material the passing plate left above the
+            pre-pass surface that is logged as an accumulation shift.
+    """
+
+    collapse_volume_m3: float = 5e-6
+    inflow_depth_m: float = 1e-3
+    shift_height_m: float = 2e-3
+
+
 class _Record:
     """Every ground-truth record serialises to a plain dict of its fields (SI) for JSON."""
 
@@ -31,7 +50,7 @@ class CollapseEvent(_Record):
         iteration: the pass (``begin_pass`` argument) it happened in.
         cause: ``"intact_failure"`` (intact face above its stable height) or ``"graded_inflow"``
             (relaxation flow onto cells the plate's trailing edge had already graded, deeper than
-            the box's ``inflow_depth_m`` over most of the track's width).
+            ``EventThresholds.inflow_depth_m`` over most of the track's width).
         x_min_m, x_max_m: box-frame x range of the affected cells (m).
         volume_m3: volume that failed or flowed in (m^3).
     """
@@ -72,8 +91,8 @@ class AccumulationShiftEvent(_Record):
     beneath: the pile pushed into the stretch ahead (onto the next hill, paper Sec. V-B) instead of
     being removed. Logged at ``end_pass`` for every run of cells behind the trailing edge (band =
     the tool's width on the track it worked) where the band-mean of what the edge left above the
-    pre-pass surface, and what of it is still there once the box has settled, exceeds the box's
-    ``shift_threshold_m``. Material that flowed in above the edge's height after it had passed is a
+    pre-pass surface, and what of it is still there once the box has settled, exceeds
+    ``EventThresholds.shift_height_m``. Material that flowed in above the edge's height after it had passed is a
     collapse (``graded_inflow``), not counted here; nor is the pile dropped where the pass ended,
     which the edge never passed over.
 
@@ -153,24 +172,24 @@ def accumulation_shift_events(
 
 def pass_events(
     iteration: int, grid: GridSpec, surface_m: np.ndarray, pre_pass_m: np.ndarray, graded: np.ndarray,
-    graded_m: np.ndarray, failed_m: np.ndarray, band_rows: slice | None,
-    collapse_threshold_m3: float, shift_threshold_m: float, inflow_depth_m: float,
+    graded_m: np.ndarray, failed_m: np.ndarray, band_rows: slice | None, thresholds: EventThresholds,
 ) -> tuple[list[CollapseEvent], list[AccumulationShiftEvent]]:
     """The ground truth of one settled pass, from ``(ny, nx)`` maps (m): the surface now and before
     the pass, the cells the trailing edge left (``graded``) with their height then, and the intact
     thickness that failed. ``band_rows``: the worked track (None: the plate never touched, so
-    nothing was graded). Inflow counts as a collapse where it is deeper than ``inflow_depth_m`` (m)
-    over most of the track's width (its median across the track): a slope that fails into the
+    nothing was graded). Inflow counts as a collapse where it is deeper than
+    ``thresholds.inflow_depth_m`` over most of the track's width (its median across the track): a slope that fails into the
     track covers it, while the side spill that slides back along the track's edges does not."""
-    collapses = collapse_events(iteration, grid, {"intact_failure": failed_m}, collapse_threshold_m3)
+    volume_m3 = thresholds.collapse_volume_m3
+    collapses = collapse_events(iteration, grid, {"intact_failure": failed_m}, volume_m3)
     if band_rows is None:
         return collapses, []
     inflow = np.where(graded, np.maximum(surface_m - graded_m, 0.0), 0.0)[band_rows]
     collapses += collapse_events(
-        iteration, grid, {"graded_inflow": inflow}, collapse_threshold_m3, min_depth_m=inflow_depth_m
+        iteration, grid, {"graded_inflow": inflow}, volume_m3, min_depth_m=thresholds.inflow_depth_m
     )
     # Left by the edge above the pre-pass surface and still there after the relaxation; what came
     # above the edge's height afterwards is inflow (a collapse), not counted again.
     kept = np.minimum(surface_m, graded_m) - pre_pass_m
     left = np.where(graded, np.maximum(kept, 0.0), 0.0)
-    return collapses, accumulation_shift_events(iteration, grid, left[band_rows], shift_threshold_m)
+    return collapses, accumulation_shift_events(iteration, grid, left[band_rows], thresholds.shift_height_m)

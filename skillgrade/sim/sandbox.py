@@ -49,7 +49,7 @@ import math
 
 import numpy as np
 
-from skillgrade.sim.events import AccumulationRecord, GroundTruthLog, pass_events
+from skillgrade.sim.events import AccumulationRecord, EventThresholds, GroundTruthLog, pass_events
 from skillgrade.sim.forces import ContactForce, ForceBreakdown, cut_and_pile_forces, plate_contact_force
 from skillgrade.sim.footprint import band, column, tool_window
 from skillgrade.sim.materials import Material
@@ -70,13 +70,7 @@ class SandBox:
         relax_sweeps_per_substep: loose-flow sweeps in the tool window per physics sub-step.
         window_ahead_m: extent of the relaxation window ahead of the plate (m).
         window_margin_m: extent of the window beside and behind the plate (m).
-        collapse_threshold_m3: smallest volume (m^3) logged as a collapse event.
-        inflow_depth_m: least depth (m), over most of the track's width (the median across it), of
-            the material flowing back onto graded cells that counts as a collapse; shallower is
-            settling, not a failure (1 mm: above the 0.4 mm depth resolution of the paper's
-            camera, so a collapse is a change a real camera could see).
-        shift_threshold_m: smallest band-mean height (m) of material the passing plate left above the
-            pre-pass surface that is logged as an accumulation shift.
+        event_thresholds: what the ground-truth log counts as a collapse or an accumulation shift.
         tol_m: relaxation dead band (m); 10 um over a 2.5 mm cell bounds the slope error to 0.2 deg.
         failure_interval_s: simulated time between intact-failure checks in the tool window (s);
             a collapse takes about this long to develop, and the check is the costliest part.
@@ -92,9 +86,7 @@ class SandBox:
         relax_sweeps_per_substep: int = 1,
         window_ahead_m: float = 0.10,
         window_margin_m: float = 0.03,
-        collapse_threshold_m3: float = 5e-6,
-        inflow_depth_m: float = 1e-3,
-        shift_threshold_m: float = 2e-3,
+        event_thresholds: EventThresholds = EventThresholds(),
         tol_m: float = 1e-5,
         failure_interval_s: float = 0.1,
     ) -> None:
@@ -104,9 +96,7 @@ class SandBox:
         self.relax_sweeps_per_substep = int(relax_sweeps_per_substep)
         self.window_ahead_m = float(window_ahead_m)
         self.window_margin_m = float(window_margin_m)
-        self.collapse_threshold_m3 = float(collapse_threshold_m3)
-        self.inflow_depth_m = float(inflow_depth_m)
-        self.shift_threshold_m = float(shift_threshold_m)
+        self.event_thresholds = event_thresholds
         self.tol_m = float(tol_m)
         self.failure_interval_s = float(failure_interval_s)
         self._next_failure_s = 0.0
@@ -210,8 +200,7 @@ class SandBox:
         if self._in_pass:
             collapses, shifts = pass_events(
                 self.iteration, self.grid, self._intact + self._loose, self._pre_pass, self._graded,
-                self._graded_h, self._failed, self._worked_rows, self.collapse_threshold_m3,
-                self.shift_threshold_m, self.inflow_depth_m,
+                self._graded_h, self._failed, self._worked_rows, self.event_thresholds,
             )
             self.ground_truth.collapses += collapses
             self.ground_truth.accumulation_shifts += shifts

@@ -6,11 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from skillgrade.sim.events import runs_of
+from skillgrade.sim.events import EventThresholds, runs_of
 from skillgrade.sim.materials import PRESETS
 from skillgrade.sim.sandbox import SandBox
 from skillgrade.world_model.heightmap import GridSpec
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
+
+THRESHOLDS = EventThresholds(collapse_volume_m3=1e-9, inflow_depth_m=1e-3, shift_height_m=2e-3)
 
 
 def test_runs_of():
@@ -58,14 +60,14 @@ def test_pass_events_tell_a_pile_left_by_the_edge_from_inflow_after_it():
     surface = left_by_edge.copy()
     surface[:, 20:25] = 0.108  # material that flowed in above the edge's height afterwards
     collapses, shifts = pass_events(2, grid, surface, pre, graded, left_by_edge, np.zeros(grid.shape),
-                                    slice(0, 6), 1e-9, 2e-3, 1e-3)
+                                    slice(0, 6), THRESHOLDS)
     (shift,) = shifts
     assert shift.iteration == 2 and math.isclose(shift.magnitude_m, 0.005, rel_tol=1e-9)
     assert (shift.x_min_m, shift.x_max_m) == pytest.approx((10 * grid.cell_m, 15 * grid.cell_m))
     (inflow,) = [c for c in collapses if c.cause == "graded_inflow"]
     assert (inflow.x_min_m, inflow.x_max_m) == pytest.approx((20 * grid.cell_m, 25 * grid.cell_m))
     assert pass_events(2, grid, surface, pre, graded, left_by_edge, np.zeros(grid.shape),
-                       None, 1e-9, 2e-3, 1e-3)[1] == []
+                       None, THRESHOLDS)[1] == []
 
 
 def test_inflow_is_a_collapse_only_where_it_covers_most_of_the_track_deeper_than_the_threshold():
@@ -79,7 +81,7 @@ def test_inflow_is_a_collapse_only_where_it_covers_most_of_the_track_deeper_than
     surface[0, :] += 0.02  # a windrow sliding 2 cm deep into one edge row of the track
     surface[:, 20:26] += 0.003  # a slump 3.5 mm deep across the whole track
     collapses, _ = pass_events(1, grid, surface, left, graded, left, np.zeros(grid.shape),
-                               slice(0, 6), 1e-9, 2e-3, 1e-3)
+                               slice(0, 6), THRESHOLDS)
     (slump,) = collapses
     assert slump.cause == "graded_inflow"
     assert (slump.x_min_m, slump.x_max_m) == pytest.approx((20 * grid.cell_m, 26 * grid.cell_m))
