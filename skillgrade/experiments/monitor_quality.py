@@ -3,7 +3,8 @@
 A detected event is a true positive when the ground truth holds an event of the same kind in the
 same iteration whose x range overlaps it (ranges widened by ``tolerance_m``, a tool length by
 default: the camera sees the result, the simulator the cause). Ground-truth events no detection
-matched are misses. Only ground truth that overlaps the desired profile's span (``desired_span_m``
+matched are misses. Ground-truth events of one kind and pass whose x ranges overlap are one event:
+the simulator may record one collapse under two causes (the face that failed, the inflow it made). Only ground truth that overlaps the desired profile's span (``desired_span_m``
 of the summary) is scored: the monitors see the measured profile, and nothing outside it.
 """
 
@@ -45,10 +46,23 @@ def _overlap(a: tuple[float, float], b: tuple[float, float], tolerance_m: float)
     return a[0] - tolerance_m <= b[1] and b[0] - tolerance_m <= a[1]
 
 
+def _merged(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """``events`` (one kind) with those of one iteration whose x ranges overlap joined into one."""
+    merged: list[dict[str, Any]] = []
+    for iteration, (a, b) in sorted((e.get("iteration"), _range(e)) for e in events):
+        last = merged[-1] if merged else None
+        if last is not None and last["iteration"] == iteration and a <= last["x_max_m"]:
+            last["x_max_m"] = max(last["x_max_m"], b)
+        else:
+            merged.append({"iteration": iteration, "x_min_m": a, "x_max_m": b})
+    return merged
+
+
 def score_run(detected: list[dict], truth: list[dict], kind: str, tolerance_m: float,
               span_m: tuple[float, float] | None = None) -> Score:
     found = [e for e in detected if e["kind"] == kind]
-    real = [e for e in truth if e.get("kind") == kind and (span_m is None or _overlap(_range(e), span_m, 0.0))]
+    real = _merged([e for e in truth if e.get("kind") == kind
+                    and (span_m is None or _overlap(_range(e), span_m, 0.0))])
     matched_real: set[int] = set()
     tp = 0
     for event in found:

@@ -136,16 +136,19 @@ def runs_of(mask) -> list[tuple[int, int]]:
 
 
 def collapse_events(
-    iteration: int, grid: GridSpec, per_cause: dict[str, np.ndarray], threshold_m3: float, min_depth_m: float = 0.0
+    iteration: int, grid: GridSpec, per_cause: dict[str, np.ndarray], threshold_m3: float,
+    min_depth_m: float | None = None,
 ) -> list[CollapseEvent]:
     """The collapses of one pass: for each cause, every run of grid columns with material
-    (``(rows, nx)`` thickness per cell, m) whose median over the rows exceeds ``min_depth_m`` (m),
-    if the run's volume reaches ``threshold_m3`` (m^3)."""
+    (``(rows, nx)`` thickness per cell, m), if given only where its median over the rows exceeds
+    ``min_depth_m`` (m), whose volume reaches ``threshold_m3`` (m^3)."""
     x, half = grid.x_centres_m, grid.cell_m / 2
     events = []
     for cause, per_cell in per_cause.items():
         column = per_cell.sum(axis=0) * grid.cell_area_m2
-        present = (column > 1e-12) & (np.median(per_cell, axis=0) > min_depth_m)
+        present = column > 1e-12
+        if min_depth_m is not None:
+            present &= np.median(per_cell, axis=0) > min_depth_m
         for a, b in runs_of(present):
             volume = float(column[a:b].sum())
             if volume >= threshold_m3:

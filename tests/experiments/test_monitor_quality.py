@@ -33,3 +33,12 @@ def test_ground_truth_outside_the_desired_profile_is_not_scored():
                                    truth("accumulation_shift", 1, 0.55, 0.65)]}  # overlaps the profile
     (_, shift) = monitor_quality([run])
     assert shift.false_negatives == 1
+
+
+def test_one_collapse_recorded_under_two_causes_is_one_real_event():
+    real = [dict(truth("collapse", 1, 0.40, 0.45), cause="intact_failure"),
+            dict(truth("collapse", 1, 0.43, 0.50), cause="graded_inflow"),
+            dict(truth("collapse", 1, 0.60, 0.62), cause="graded_inflow"),  # elsewhere: another event
+            dict(truth("collapse", 2, 0.44, 0.46), cause="graded_inflow")]  # another pass: another event
+    score = score_run([detected("collapse", 1, 0.41, 0.42)], real, "collapse", tolerance_m=0.0)
+    assert (score.true_positives, score.false_positives, score.false_negatives) == (1, 0, 2)

@@ -86,3 +86,17 @@ def test_inflow_is_a_collapse_only_where_it_covers_most_of_the_track_deeper_than
     assert slump.cause == "graded_inflow"
     assert (slump.x_min_m, slump.x_max_m) == pytest.approx((20 * grid.cell_m, 26 * grid.cell_m))
     assert slump.volume_m3 == pytest.approx(6 * grid.cell_area_m2 * (6 * 0.0035 + 0.02))
+
+
+def test_an_intact_failure_in_a_few_rows_of_the_box_is_logged():
+    from skillgrade.sim.events import pass_events
+
+    grid = GridSpec(nx=40, ny=60, cell_m=0.0025)
+    flat = np.full(grid.shape, 0.100)
+    failed = np.zeros(grid.shape)
+    failed[5:8, 10:14] = 0.01  # a face failing beside the track, in 3 of the 60 rows
+    collapses, _ = pass_events(1, grid, flat, flat, np.zeros(grid.shape, bool), flat, failed,
+                               slice(20, 40), THRESHOLDS)
+    (failure,) = collapses
+    assert failure.cause == "intact_failure"
+    assert failure.volume_m3 == pytest.approx(12 * grid.cell_area_m2 * 0.01)
