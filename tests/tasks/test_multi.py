@@ -103,7 +103,9 @@ def test_grading_drops_its_angle_and_hits_the_force_limit_at_every_groove(grade_
     data = read_csv(grade_only_run.folder / "telemetry" / "iteration_01.csv")
     in_pass = np.asarray(data["phase"]) == "pass"
     x = np.asarray(data["x_m"], float)
-    grooves = 0.25125 + 0.025 * (0.5 + np.arange(10))  # the task's raking, from the first cell centre
+    task = parse_task((TASKS / "grade_only.yaml").read_text(), "grade_only.yaml")
+    rake, start = task.initial, task.desired_profile().x_m[0]
+    grooves = start + rake.groove_spacing * (0.5 + np.arange(10))  # the 10 groove centres of the bed
 
     def episode_starts(mask):
         xs = x[in_pass & mask]
