@@ -32,12 +32,13 @@ import functools
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 G_M_S2 = 9.81
 
 # Failure angles searched (rad): a uniform 0.02 deg grid. The factors depend on the angles only, so
-# they are tabulated once per (alpha, delta, phi) and each call is four products and a minimum.
+# they are tabulated once per (alpha, delta, phi) and each call is a compiled pass over the table.
 _BETAS = np.radians(np.linspace(0.5, 89.5, 4451))
 
 
@@ -110,16 +111,11 @@ def mckyes_force(
     idx, ng, nc, na, nq = _table(float(alpha_rad), float(delta_rad), float(phi_rad))
     if idx.size == 0:
         return WedgeForce(math.inf, math.nan, math.inf, math.inf)
-    f = width_m * (
-        (unit_weight_n_m3 * depth_m**2) * ng
-        + (cohesion_pa * depth_m) * nc
-        + (adhesion_pa * depth_m) * na
-        + (surcharge_pa * depth_m) * nq
+    j, force = _least_resistance(
+        ng, nc, na, nq, width_m,
+        unit_weight_n_m3 * depth_m**2, cohesion_pa * depth_m, adhesion_pa * depth_m, surcharge_pa * depth_m,
     )
-    # Non-physical factors (negative) mean the mechanism is not admissible at that beta.
-    f[f <= 0] = np.inf
-    j = int(np.argmin(f))
-    force, beta = float(f[j]), float(_BETAS[idx[j]])
+    beta = float(_BETAS[idx[j]])
     if not math.isfinite(force):
         return WedgeForce(math.inf, math.nan, math.inf, math.inf)
     return WedgeForce(
@@ -128,3 +124,19 @@ def mckyes_force(
         force * math.sin(alpha_rad + delta_rad),
         force * math.cos(alpha_rad + delta_rad),
     )
+
+
+@numba.njit(cache=True)
+def _least_resistance(n_gamma, n_c, n_a, n_q, width_m, weight_term, cohesion_term, adhesion_term, surcharge_term):
+    """Index and value of the smallest positive ``F = w (a N_gamma + b N_c + c N_a + d N_q)`` over
+    the tabulated failure angles (the first one on ties); ``inf`` where none is positive (a
+    non-physical, negative factor means the mechanism is not admissible at that beta)."""
+    best_j = 0
+    best = np.inf
+    for j in range(n_gamma.size):
+        f = width_m * (
+            weight_term * n_gamma[j] + cohesion_term * n_c[j] + adhesion_term * n_a[j] + surcharge_term * n_q[j]
+        )
+        if f > 0 and f < best:
+            best, best_j = f, j
+    return best_j, best

@@ -45,11 +45,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from skillgrade.sim.earthmoving import G_M_S2, WedgeForce, mckyes_force
 from skillgrade.sim.materials import Material
-from skillgrade.sim.plate_contact import bearing_capacity_pa, bekker_pressure_pa
+from skillgrade.sim.plate_contact import bearing_factors
+from skillgrade.sim.summation import block_sum, pairwise_sum
 
 
 @dataclass(frozen=True)
@@ -111,30 +113,53 @@ def plate_contact_force(
     Returns:
         The force and the contact area along the plate (m^2).
     """
-    touching = sinkage_m > 0
-    n_cells = int(np.count_nonzero(touching))
+    n_c, _, n_gamma = bearing_factors(material.friction_angle_rad)
+    normal, n_cells = _bekker_normal_load(
+        np.ascontiguousarray(sinkage_m, dtype=float), cell_m, max(math.cos(theta_rad), 1e-3), width_m,
+        material.bekker_n, material.bekker_kc, material.bekker_kphi,
+        material.cohesion_pa, material.unit_weight_n_m3, n_c, n_gamma,
+    )
     if n_cells == 0:
         return ContactForce(), 0.0
-    cos_t = max(math.cos(theta_rad), 1e-3)
-    rows = max(int(np.count_nonzero(touching.any(axis=1))), 1)
-    # Contact length along the plate, and Bekker's b = smaller patch dimension.
-    length_m = n_cells / rows * cell_m / cos_t
-    b = min(width_m, length_m)
-    cap = bearing_capacity_pa(
-        material.friction_angle_rad, material.cohesion_pa, material.unit_weight_n_m3, b
-    )
-    p = bekker_pressure_pa(
-        sinkage_m[touching], b, material.bekker_n, material.bekker_kc, material.bekker_kphi, cap
-    )
-    area_cell = cell_m * cell_m / cos_t
-    normal = float(p.sum()) * area_cell
-    area = n_cells * area_cell
+    area = n_cells * (cell_m * cell_m / max(math.cos(theta_rad), 1e-3))
     tan_d = math.tan(material.tool_friction_angle_rad)
     s, c = math.sin(theta_rad), math.cos(theta_rad)
     tangential = normal * tan_d + material.adhesion_pa * area
     fx = -normal * s - travel_sign * tangential * c
     fz = normal * c - travel_sign * tangential * s
     return ContactForce(fx, 0.0, fz), area
+
+
+@numba.njit(cache=True)
+def _bekker_normal_load(sinkage, cell_m, cos_t, width_m, n, k_c, k_phi, cohesion_pa, unit_weight, n_c, n_gamma):
+    """Normal load (N) of Bekker's pressure capped by bearing capacity over the cells with positive
+    sinkage (m), and how many there are (:mod:`skillgrade.sim.plate_contact`'s formulas)."""
+    rows, cols = sinkage.shape
+    n_cells = 0
+    rows_touching = 0
+    for i in range(rows):
+        row_cells = 0
+        for j in range(cols):
+            if sinkage[i, j] > 0:
+                row_cells += 1
+        n_cells += row_cells
+        if row_cells:
+            rows_touching += 1
+    if n_cells == 0:
+        return 0.0, 0
+    # Contact length along the plate, and Bekker's b = smaller patch dimension.
+    length_m = n_cells / max(rows_touching, 1) * cell_m / cos_t
+    b = min(width_m, length_m)
+    cap = cohesion_pa * n_c + 0.5 * unit_weight * max(b, 0.0) * n_gamma
+    k = k_c / max(b, 1e-6) + k_phi
+    p = np.empty(n_cells)
+    m = 0
+    for i in range(rows):
+        for j in range(cols):
+            if sinkage[i, j] > 0:
+                p[m] = min(k * sinkage[i, j] ** n, cap)
+                m += 1
+    return pairwise_sum(p, 0, n_cells, 1) * (cell_m * cell_m / cos_t), n_cells
 
 
 def wedge_force(
@@ -203,7 +228,31 @@ def cut_and_pile_forces(
     psi, phi = material.repose_angle_rad, material.friction_angle_rad
     wedge_length = depth_m * (1 / math.tan(psi) + 1 / math.tan(math.pi / 4 - phi / 2))
     nw = max(1, int(math.ceil(wedge_length / cell_m)))
-    surcharge = float(rise_m[:, :nw].mean()) * material.unit_weight_n_m3
+    rise = np.ascontiguousarray(rise_m, dtype=float)
+    over_wedge, beyond = _split_pile(rise, nw)
+    surcharge = over_wedge * material.unit_weight_n_m3
     wedge = wedge_force(theta_rad, depth_m, width_m, material, surcharge)
-    beyond_kg = float(rise_m[:, nw:].sum()) * (material.bulk_density_kg_m3 * (cell_m * cell_m))
+    beyond_kg = beyond * (material.bulk_density_kg_m3 * (cell_m * cell_m))
     return wedge, drag_force(beyond_kg, material, travel_sign)
+
+
+@numba.njit(cache=True)
+def _split_pile(rise_m, wedge_cells):
+    """Mean pile height (m) over the first ``wedge_cells`` columns, and the pile beyond them (m x
+    cells), summed as NumPy would (:mod:`skillgrade.sim.summation`)."""
+    rows, cols = rise_m.shape
+    nw = min(wedge_cells, cols)
+    scratch = np.empty(min(rows * cols, 8192))
+    mean = block_sum(rise_m, 0, rows, 0, nw, scratch) / (rows * nw)
+    return mean, block_sum(rise_m, 0, rows, nw, cols, scratch)
+
+
+@numba.njit(cache=True)
+def pile_rise(intact, loose, pre_pass, r0, r1, c0, c1, rise):
+    """Material above the pre-pass surface (m) over rows ``r0:r1`` and columns ``c0:c1`` of the
+    box layers, into ``rise``; returns its sum (m x cells)."""
+    for i in range(r1 - r0):
+        for j in range(c1 - c0):
+            r, c = r0 + i, c0 + j
+            rise[i, j] = max((intact[r, c] + loose[r, c]) - pre_pass[r, c], 0.0)
+    return block_sum(rise, 0, r1 - r0, 0, c1 - c0, np.empty(0))

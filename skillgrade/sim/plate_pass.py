@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
+from skillgrade.sim.summation import pairwise_sum
 from skillgrade.world_model.heightmap import GridSpec
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
 
@@ -28,52 +30,62 @@ def deposit_ahead(
     tan_repose: float,
     ahead_m: float,
 ) -> None:
+    """:func:`deposit_rows` on a window: ``intact``, ``loose`` (m) are the window's layers, ``rows``,
+    ``cols`` the footprint block in it (its last column is the front edge), ``ahead_m`` (m) how far
+    past the front edge material may go, within the window."""
+    deposit_rows(
+        intact, loose, rows.start, rows.stop, cols.start, cols.stop - 1, loose.shape[1],
+        np.asarray(plate_z_m, dtype=float), np.asarray(volume_m, dtype=float), cell_m, tan_repose,
+        int(math.ceil(ahead_m / cell_m)),
+    )
+
+
+@numba.njit(cache=True)
+def deposit_rows(intact, loose, r0, r1, c0, c1, window_end, plate_z_m, volume_m, cell_m, tan_repose, ahead_cells):
     """Put each row's cut volume in the free space ahead of its contact, in place on ``loose``.
 
     Args:
-        intact, loose: window layers (m), ``loose`` is written.
-        rows, cols: the plate's footprint block in the window (its last column is the front edge).
+        intact, loose: ``(ny, nx)`` box layers (m), ``loose`` is written.
+        r0, r1, c0, c1: the plate's footprint block (rows end exclusive; ``c1``, inclusive, is
+            the front edge's column).
+        window_end: first column past the tool window: material goes no further.
         plate_z_m: plate underside height (m) per footprint column.
         volume_m: cut volume per footprint row, as a height over one cell (m).
         cell_m: cell edge (m); tan_repose: tangent of the loose repose angle (-).
-        ahead_m: how far past the plate's front edge material may go (m), within the window.
+        ahead_cells: how many cells past the plate's front edge material may go.
 
     First the gap under the plate ahead of the last touching cell, then the cells past the plate
     under a back face rising from the front edge at the repose angle (steeper, the heap would roll
     over the edge onto the plate), nearest first; what still does not fit (window edge) goes to
     the heap's front, never back over the plate.
     """
-    h = intact[rows, cols] + loose[rows, cols]
-    ncol = h.shape[1]
-    c_after = cols.stop
-    n_ahead = max(min(loose.shape[1] - c_after, int(math.ceil(ahead_m / cell_m))), 0)
-    cap = np.empty((h.shape[0], ncol + n_ahead))
-    under = cap[:, :ncol]
-    # The gap under the plate, only ahead of the last column the plate touches in the row.
-    np.subtract(plate_z_m, h, out=under)
-    np.maximum(under, 0.0, out=under)
-    idx = np.arange(ncol)
-    last = np.where(h >= plate_z_m - 1e-9, idx, -1).max(axis=1)
-    under *= idx[None, :] > last[:, None]
-    if n_ahead > 0:
-        past = cap[:, ncol:]
-        ahead = slice(c_after, c_after + n_ahead)
-        dist = (np.arange(1, n_ahead + 1) - 0.5) * cell_m
-        env = plate_z_m[-1] + dist * tan_repose
-        np.subtract(env[None, :], intact[rows, ahead] + loose[rows, ahead], out=past)
-        np.maximum(past, 0.0, out=past)
-    # Fill nearest first: each cell takes what is left of the row's volume after the cells before.
-    before = np.empty_like(cap)
-    before[:, 0] = 0.0
-    np.cumsum(cap[:, :-1], axis=1, out=before[:, 1:])
-    fill = np.subtract(volume_m[:, None], before, out=before)
-    np.maximum(fill, 0.0, out=fill)
-    np.minimum(fill, cap, out=fill)
-    target = loose[rows, cols.start : c_after + n_ahead]
-    target += fill
-    rest = np.maximum(volume_m - fill.sum(axis=1), 0.0)
-    if rest.any():
-        loose[rows, cols.start + target.shape[1] - 1] += rest
+    ncol = c1 - c0 + 1
+    n_ahead = max(min(window_end - (c1 + 1), ahead_cells), 0)
+    total = ncol + n_ahead
+    room = np.empty(total)
+    fill = np.empty(total)
+    for i in range(r1 - r0):
+        r = r0 + i
+        # The gap under the plate, only ahead of the last column the plate touches in the row.
+        last = -1
+        for j in range(ncol):
+            if intact[r, c0 + j] + loose[r, c0 + j] >= plate_z_m[j] - 1e-9:
+                last = j
+        for j in range(ncol):
+            gap = max(plate_z_m[j] - (intact[r, c0 + j] + loose[r, c0 + j]), 0.0)
+            room[j] = gap if j > last else 0.0
+        for k in range(n_ahead):
+            envelope = plate_z_m[ncol - 1] + ((k + 1) - 0.5) * cell_m * tan_repose
+            c = c1 + 1 + k
+            room[ncol + k] = max(envelope - (intact[r, c] + loose[r, c]), 0.0)
+        # Nearest first: each cell takes what is left of the row's volume after the cells before.
+        before = 0.0
+        for k in range(total):
+            fill[k] = min(max(volume_m[i] - before, 0.0), room[k])
+            before += room[k]
+            loose[r, c0 + k] += fill[k]
+        rest = max(volume_m[i] - pairwise_sum(fill, 0, total, 1), 0.0)
+        loose[r, c0 + total - 1] += rest
 
 
 def release_ahead(loose: np.ndarray, grid: GridSpec, pose: ToolPose, tool: ToolGeometry, volume_m3: float) -> None:

@@ -50,10 +50,11 @@ import math
 import numpy as np
 
 from skillgrade.sim.events import AccumulationRecord, EventThresholds, GroundTruthLog, pass_events
-from skillgrade.sim.forces import ContactForce, ForceBreakdown, cut_and_pile_forces, plate_contact_force
+from skillgrade.sim.forces import ContactForce, ForceBreakdown, cut_and_pile_forces, pile_rise, plate_contact_force
 from skillgrade.sim.footprint import band, column, tool_window
 from skillgrade.sim.materials import Material
-from skillgrade.sim.plate_pass import deposit_ahead, release_ahead
+from skillgrade.sim.plate_cut import cut_under_plate
+from skillgrade.sim.plate_pass import deposit_rows, release_ahead
 from skillgrade.sim.relax import fail_intact, relax_loose_sweep, relax_to_rest
 from skillgrade.world_model.heightmap import GridSpec, HeightMap
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
@@ -281,98 +282,46 @@ class SandBox:
         rows = band(g, pose.y_m, tool.width_m)
         c_lo = column(g, pose.x_m)
         c_hi = column(g, pose.x_m + reach)
-        win = self._window(pose, tool)
-        wr, wc = win
-        intact, loose = self._intact[win], self._loose[win]
-        # Footprint block inside the window (relative indices).
-        br = slice(rows.start - wr.start, rows.stop - wr.start)
-        bc = slice(c_lo - wc.start, c_hi + 1 - wc.start)
-
-        # Plate underside at each footprint column: the footprint point nearest the cell centre.
-        xs = np.minimum(np.maximum(self._xc[c_lo : c_hi + 1], pose.x_m), pose.x_m + reach)
-        zp = pose.z_m + (xs - pose.x_m) * math.tan(min(theta, math.pi / 2 - 1e-9))
-        np.maximum(zp, 0.0, out=zp)  # the box floor stops the plate
-
-        # Cells leaving the footprint: behind the trailing edge they are graded (those a lifted
-        # plate leaves beneath it are not: the pile it leaves there was dropped, not graded).
-        contact = self._contact[win]
-        leaving = contact.copy()
-        leaving[br, bc] = False
-        if leaving.any():
-            touched = self._touched[win]
-            graded_now = leaving & touched & (self._xc[wc] < pose.x_m)[None, :]
-            self._graded[win] |= graded_now
-            np.copyto(self._graded_h[win], intact + loose, where=graded_now)
-            touched &= ~leaving
-        # The reference surface is the one a cell had when it came under the plate; what the plate
-        # itself deposits into its gap afterwards travels with it and does not raise it.
-        # Material above the pre-pass surface is this pass's pile: pushed, not run over, so it is
-        # left out of the reference (its resistance is the drag and the wedge's surcharge).
-        peak = self._peak[win]
-        ent_b = ~contact[br, bc]  # entering the footprint
-        h = intact[br, bc] + loose[br, bc]
-        np.copyto(peak[br, bc], np.minimum(h, self._pre_pass[win][br, bc]), where=ent_b)
-        contact[:] = False
-        contact[br, bc] = True
-
-        touching = h >= zp - 1e-9
-        # Sinkage reference: a cell entering the footprint under the plate can be pressed from its
-        # surface down; where the surface stands above the plate as the cell enters (the front
-        # edge slicing into a pile or a bank), the part above the plate is cut, not pressed, so
-        # the reference starts at the plate.
-        ref_b = self._ref[win][br, bc]
-        np.copyto(ref_b, np.minimum(peak[br, bc], zp[None, :]), where=ent_b)
+        wr, wc = self._window(pose, tool)
+        r0, r1 = rows.start, rows.stop
+        nrow, ncol = r1 - r0, c_hi + 1 - c_lo
+        tan_theta = math.tan(min(theta, math.pi / 2 - 1e-9))
         last = self._sub_pose
-        if last is not None:
-            # The plate coming down (angle drop or descent, beyond what the advance alone does)
-            # onto the pile it carries compacts that pile: its reference rises by the descent into
-            # material still there (so coming back down onto a surface it pressed before, after a
-            # lift, is a reload to the same sinkage, not a new one), never above it (paper Fig. 6).
-            t_old = math.tan(min(max(last.theta_rad, 0.0), math.pi / 2 - 1e-9))
-            t_new = math.tan(min(theta, math.pi / 2 - 1e-9))
-            descent = -((pose.z_m - last.z_m) + (xs - pose.x_m) * (t_new - t_old))
-            if descent.max() > 0:
-                pk = ref_b
-                pile = touching & (h > pk) & ~ent_b
-                press = np.minimum(np.maximum(descent, 0.0)[None, :], h - zp[None, :])
-                np.minimum(pk + press, h, out=pk, where=pile)
+        if last is None:
+            dz_last = dtan_last = 0.0
+        else:
+            dz_last = pose.z_m - last.z_m
+            dtan_last = tan_theta - math.tan(min(max(last.theta_rad, 0.0), math.pi / 2 - 1e-9))
         self._sub_pose = pose
-        # Pressure-sinkage only where the plate presses material it cannot cut away: below the
-        # repose line through the cutting edge. A plate steeper than the repose angle leaves the
-        # material under it free to slide off along its own repose face (the dead wedge carries the
-        # cut); a flatter plate (low angle, an angle drop at a summit) confines it (paper Fig. 6).
-        conf = (xs - pose.x_m) * max(self._tan_repose - math.tan(min(theta, 1.5)), 0.0)
-        sink = np.where(touching, np.minimum(ref_b - zp, conf[None, :]), 0.0)
-        np.maximum(sink, 0.0, out=sink)
-        self._touched[win][br, bc] |= touching
-
-        # Cut: loose first, then intact.
-        over = np.maximum(h - zp, 0.0)
-        lb, ib = loose[br, bc], intact[br, bc]
-        from_loose = np.minimum(over, lb)
-        from_intact = np.minimum(over - from_loose, ib)  # round-off must not dig below zero
-        lb -= from_loose
-        ib -= from_intact
-        vol_rows = (from_loose + from_intact).sum(axis=1)  # per row, in metres x cells
-
-        # Cut depth at the cutting edge (trailing column) for the wedge.
-        depth = float(np.mean(np.maximum(peak[br, bc][:, 0] - pose.z_m, 0.0)))
-
+        # Pressure-sinkage only below the repose line through the cutting edge (module docstring).
+        conf_k = max(self._tan_repose - math.tan(min(theta, 1.5)), 0.0)
+        zp, sink, vol_rows = np.empty(ncol), np.empty((nrow, ncol)), np.empty(nrow)
+        depth, touching = cut_under_plate(
+            self._intact, self._loose, self._peak, self._ref, self._contact, self._touched,
+            self._graded, self._graded_h, self._pre_pass, self._xc,
+            wr.start, wr.stop, wc.start, wc.stop, r0, r1, c_lo, c_hi,
+            pose.x_m, pose.x_m + reach, pose.z_m, tan_theta, last is not None, dz_last, dtan_last, conf_k,
+            zp, sink, vol_rows,
+        )
         if vol_rows.any():
-            deposit_ahead(intact, loose, br, bc, zp, vol_rows, cell, self._tan_repose, self.window_ahead_m)
+            deposit_rows(
+                self._intact, self._loose, r0, r1, c_lo, c_hi, wc.stop, zp, vol_rows, cell,
+                self._tan_repose, int(math.ceil(self.window_ahead_m / cell)),
+            )
 
         # Relax the window with the footprint held by the plate.
+        win = (wr, wc)
+        held = (slice(r0 - wr.start, r1 - wr.start), slice(c_lo - wc.start, c_hi + 1 - wc.start))
         for _ in range(self.relax_sweeps_per_substep):
             relax_loose_sweep(
-                intact, loose, cell, self._tan_repose, self._order(), tol_m=self.tol_m, held=(br, bc)
+                self._intact[win], self._loose[win], cell, self._tan_repose, self._order(), tol_m=self.tol_m, held=held
             )
 
         # Pile: material above the pre-pass surface ahead of the cutting edge, in the band.
-        rise = (intact[br, bc.start :] + loose[br, bc.start :]) - self._pre_pass[win][br, bc.start :]
-        np.maximum(rise, 0.0, out=rise)
-        rho_a = self.material.bulk_density_kg_m3 * g.cell_area_m2
-        pile_kg = float(rise.sum()) * rho_a
-        in_contact = depth > 0 or bool(touching.any())  # pushing its pile counts too
+        rise = np.empty((nrow, wc.stop - c_lo))
+        pile = pile_rise(self._intact, self._loose, self._pre_pass, r0, r1, c_lo, wc.stop, rise)
+        pile_kg = pile * (self.material.bulk_density_kg_m3 * g.cell_area_m2)
+        in_contact = depth > 0 or touching  # pushing its pile counts too
         plate, area = plate_contact_force(sink, theta, cell, self.material, tool.width_m, sign)
         wedge, drag = (
             cut_and_pile_forces(theta, depth, rise, cell, self.material, tool.width_m, sign)

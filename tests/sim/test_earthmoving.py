@@ -52,3 +52,16 @@ def test_overhanging_face_that_pushes_down_forms_no_wedge():
 
 def test_zero_depth_is_zero_force():
     assert mckyes_force(45 * DEG, 20 * DEG, 35 * DEG, 0.0, 0.15, 15350).force_n == 0.0
+
+
+def test_the_compiled_minimum_matches_the_numpy_oracle():
+    """The failure angle and force of every call equal the NumPy search's (tests/sim/reference)."""
+    from tests.sim.reference.plate_ref import mckyes_force_ref
+
+    rng = np.random.default_rng(2)
+    for _ in range(2000):
+        args = (rng.uniform(0.2, 2.9), rng.uniform(0.2, 0.5), rng.uniform(0.5, 0.8), rng.uniform(-0.01, 0.06),
+                0.15, 15350.0, float(rng.choice([0.0, 250.0, 500.0])), rng.uniform(0, 300), rng.uniform(0, 800))
+        got, want = mckyes_force(*args), mckyes_force_ref(*args)
+        assert got.force_n == want.force_n or (math.isinf(got.force_n) and math.isinf(want.force_n))
+        assert got.beta_rad == want.beta_rad or (math.isnan(got.beta_rad) and math.isnan(want.beta_rad))

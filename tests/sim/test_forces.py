@@ -59,3 +59,29 @@ def test_pile_over_the_wedge_is_surcharge_and_only_the_pile_beyond_it_drags():
     _, drag2 = cut_and_pile_forces(theta, 0.02, beyond, cell, m, 0.15)
     mass = beyond.sum() * cell * cell * m.bulk_density_kg_m3
     assert drag2.magnitude_n == pytest.approx(drag_force(mass, m).magnitude_n)
+
+
+def test_kernels_match_their_numpy_oracle():
+    """Plate pressure and pile sums against the NumPy forces (tests/sim/reference): the pile's
+    split bit for bit; the plate load to round-off (the kernel's ``pow`` is the C library's,
+    NumPy's is its own SIMD one on CPUs that have it, and they differ in the last bit)."""
+    from skillgrade.sim.forces import cut_and_pile_forces
+    from skillgrade.sim.materials import PRESETS
+    from tests.sim.reference.plate_ref import cut_and_pile_forces_ref, plate_contact_force_ref
+
+    rng = np.random.default_rng(11)
+    for _ in range(500):
+        m = PRESETS[str(rng.choice(["S1", "S2", "S3", "W1"]))]
+        shape = (int(rng.integers(1, 70)), int(rng.integers(1, 60)))
+        sink = np.maximum(rng.uniform(-0.01, 0.01, shape), 0.0)
+        theta, sign = rng.uniform(0, 1.55), float(rng.choice([-1.0, 1.0]))
+        f, area = plate_contact_force(sink, theta, 0.0025, m, 0.15, sign)
+        g, area_ref = plate_contact_force_ref(sink, theta, 0.0025, m, 0.15, sign)
+        assert area == area_ref
+        for a, b in ((f.fx_n, g.fx_n), (f.fz_n, g.fz_n)):
+            assert a == pytest.approx(b, rel=1e-13, abs=1e-300)
+        rise = np.maximum(rng.uniform(-0.01, 0.02, shape), 0.0)
+        depth = rng.uniform(0, 0.04)
+        assert cut_and_pile_forces(theta, depth, rise, 0.0025, m, 0.15, sign) == cut_and_pile_forces_ref(
+            theta, depth, rise, 0.0025, m, 0.15, sign
+        )

@@ -40,3 +40,26 @@ def test_what_does_not_fit_goes_to_the_heap_front():
     deposit_ahead(intact, loose, rows, cols, np.full(4, 0.05), np.array([0.5]), CELL, 0.8, 0.01)
     assert loose.sum() == pytest.approx(0.5)
     assert loose[1, -1] == loose.max()
+
+
+def test_the_kernel_matches_its_numpy_oracle_bit_for_bit():
+    """Random windows, footprints, plates and volumes against the NumPy deposit (tests/sim/reference)."""
+    from tests.sim.reference.plate_ref import deposit_ahead_ref
+
+    rng = np.random.default_rng(3)
+    for _ in range(400):
+        ny, nx = rng.integers(1, 30), rng.integers(2, 60)
+        intact = 0.05 + rng.uniform(0, 0.01, (ny, nx))
+        loose = rng.uniform(0, 0.003, (ny, nx)) * (rng.random((ny, nx)) < 0.5)
+        r0, r1 = sorted(rng.integers(0, ny + 1, 2))
+        r1 = max(r1, r0 + 1) if r0 < ny else ny
+        r0 = min(r0, r1 - 1)
+        c0 = int(rng.integers(0, nx - 1))
+        c1 = int(rng.integers(c0 + 1, nx + 1))
+        plate = 0.052 + np.cumsum(rng.uniform(-0.001, 0.002, c1 - c0))
+        volume = rng.uniform(0, 0.02, r1 - r0) * (rng.random(r1 - r0) < 0.8)
+        ahead = rng.uniform(0, 0.05)
+        got, want = loose.copy(), loose.copy()
+        deposit_ahead(intact, got, slice(r0, r1), slice(c0, c1), plate, volume, CELL, 0.84, ahead)
+        deposit_ahead_ref(intact, want, slice(r0, r1), slice(c0, c1), plate, volume, CELL, 0.84, ahead)
+        np.testing.assert_array_equal(got, want)

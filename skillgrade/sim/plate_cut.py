@@ -1,0 +1,118 @@
+"""What the plate does to the cells under it in one physics sub-step (DESIGN §4 steps 1-2), as a
+numba kernel: rasterise the underside, keep the footprint's books, set the sinkage reference,
+take the sinkage and cut what stands above the plate.
+
+The modelling choices (what is cut, what is pressed, the compaction of the carried pile at a
+summit, paper Fig. 6) are argued in :mod:`skillgrade.sim.sandbox`; this module carries them out
+cell by cell. All heights in m, on the box arrays of :class:`~skillgrade.sim.sandbox.SandBox`
+(``(ny, nx)``, C-contiguous), with absolute cell indices:
+
+1. **Rasterise**: at each footprint column the underside's height at the footprint point nearest
+   the cell centre, never below the box floor.
+2. **Books**: cells the footprint leaves behind its trailing edge after being touched are graded
+   (their surface then is remembered); cells entering it remember their surface (capped by the
+   pre-pass surface: the pile is pushed, not run over) as the cut-depth reference ``peak`` and,
+   capped by the plate, as the sinkage reference ``ref``.
+3. **Compaction**: where the plate comes down (``descent``: an angle drop or a descent beyond
+   what the advance does) onto material still under it, ``ref`` rises by that descent, never
+   above the material.
+4. **Sinkage**: below the repose line through the cutting edge (``conf_k`` per metre along x),
+   ``ref - plate``, where the material touches the plate.
+5. **Cut**: material above the underside goes, loose first, then intact; its volume per row (m
+   over one cell) is what :func:`skillgrade.sim.plate_pass.deposit_ahead` puts down ahead.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from skillgrade.sim.summation import pairwise_sum
+
+#: Contact tolerance (m): material this close below the underside touches it.
+TOUCH_TOL_M = 1e-9
+
+
+@numba.njit(cache=True)
+def cut_under_plate(
+    intact, loose, peak, ref, contact, touched, graded, graded_h, pre_pass, xc,
+    wr0, wr1, wc0, wc1, r0, r1, c0, c1,
+    x, x_end, z, tan_theta, has_last, dz_last, dtan_last, conf_k,
+    zp, sink, vol_rows,
+):
+    """One sub-step's cut, in place on the box arrays; returns ``(cut depth at the edge (m), touching)``.
+
+    Args:
+        intact, loose, peak, ref, graded_h, pre_pass: ``(ny, nx)`` float64 layers (m).
+        contact, touched, graded: ``(ny, nx)`` bool books (under the plate now; touched in this
+            contact; graded this pass).
+        xc: cell centres along x (m).
+        wr0, wr1, wc0, wc1: the tool window (rows, columns, end exclusive).
+        r0, r1, c0, c1: the footprint block (rows end exclusive, ``c1`` the front column, inclusive).
+        x, x_end, z: the trailing edge's x and z and the front's x (m).
+        tan_theta: tangent of the plate angle (-).
+        has_last, dz_last, dtan_last: whether a previous sub-step exists, the rise of the edge
+            since it (m) and the change of ``tan_theta`` since it (-).
+        conf_k: slope of the confinement bound along x (-): tan(repose) - tan(theta), at least 0.
+        zp: out, underside height per footprint column (m), ``c1 - c0 + 1`` long.
+        sink: out, ``(r1 - r0, c1 - c0 + 1)`` sinkage (m), 0 where not touching.
+        vol_rows: out, cut volume per footprint row (m x cells).
+    """
+    nrow = r1 - r0
+    ncol = c1 - c0 + 1
+    xs = np.empty(ncol)
+    for j in range(ncol):
+        xj = min(max(xc[c0 + j], x), x_end)
+        xs[j] = xj
+        zp[j] = max(z + (xj - x) * tan_theta, 0.0)
+
+    # Cells leaving the footprint: graded behind the trailing edge if the underside touched them
+    # (a lifted plate leaves its pile beneath it dropped, not graded).
+    for r in range(wr0, wr1):
+        for c in range(wc0, wc1):
+            if contact[r, c] and not (r0 <= r < r1 and c0 <= c <= c1):
+                if touched[r, c] and xc[c] < x:
+                    graded[r, c] = True
+                    graded_h[r, c] = intact[r, c] + loose[r, c]
+                touched[r, c] = False
+                contact[r, c] = False
+
+    descending = False
+    if has_last:
+        for j in range(ncol):
+            if -(dz_last + (xs[j] - x) * dtan_last) > 0:
+                descending = True
+    touching_any = False
+    cut = np.empty(ncol)
+    for i in range(nrow):
+        r = r0 + i
+        for j in range(ncol):
+            c = c0 + j
+            h = intact[r, c] + loose[r, c]
+            entering = not contact[r, c]
+            contact[r, c] = True
+            if entering:
+                peak[r, c] = min(h, pre_pass[r, c])
+                ref[r, c] = min(peak[r, c], zp[j])
+            touching = h >= zp[j] - TOUCH_TOL_M
+            if descending and touching and not entering and h > ref[r, c]:
+                press = min(max(-(dz_last + (xs[j] - x) * dtan_last), 0.0), h - zp[j])
+                ref[r, c] = min(ref[r, c] + press, h)
+            s = 0.0
+            if touching:
+                s = max(min(ref[r, c] - zp[j], (xs[j] - x) * conf_k), 0.0)
+                touched[r, c] = True
+                touching_any = True
+            sink[i, j] = s
+            over = max(h - zp[j], 0.0)
+            from_loose = min(over, loose[r, c])
+            from_intact = min(over - from_loose, intact[r, c])  # round-off must not dig below zero
+            loose[r, c] -= from_loose
+            intact[r, c] -= from_intact
+            cut[j] = from_loose + from_intact
+        vol_rows[i] = pairwise_sum(cut, 0, ncol, 1)
+
+    edge = np.empty(nrow)
+    for i in range(nrow):
+        edge[i] = max(peak[r0 + i, c0] - z, 0.0)
+    return pairwise_sum(edge, 0, nrow, 1) / nrow, touching_any

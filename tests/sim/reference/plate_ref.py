@@ -1,0 +1,306 @@
+"""The plate's sub-step as it was in NumPy (commit 92db362), the oracle of its numba kernels.
+
+Kept verbatim, apart from names: :class:`ReferenceSandBox` is a :class:`SandBox` whose sub-step is
+the old vectorised one (rasterise, books, reference, sinkage, cut, deposit, pile, forces), so a
+test can drive both boxes through the same poses and compare every layer and force. The
+relaxation sweep inside it is the package's: it has its own oracle (``relax_ref``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from skillgrade.sim.earthmoving import WedgeForce, _BETAS, _table
+from skillgrade.sim.forces import ContactForce, ForceBreakdown, drag_force, wedge_force
+from skillgrade.sim.materials import Material
+from skillgrade.sim.plate_contact import bearing_capacity_pa, bekker_pressure_pa
+from skillgrade.sim.footprint import band, column
+from skillgrade.sim.relax import relax_loose_sweep
+from skillgrade.sim.sandbox import SandBox
+from skillgrade.world_model.tool import ToolGeometry, ToolPose
+
+
+class ReferenceSandBox(SandBox):
+    """A sandbox whose plate sub-step is today's NumPy code."""
+
+    def _substep(self, pose: ToolPose, tool: ToolGeometry, sign: float) -> ForceBreakdown:
+        """Today's (commit 92db362) numpy sub-step, verbatim."""
+        g = self.grid
+        cell = g.cell_m
+        theta = min(max(pose.theta_rad, 0.0), math.pi / 2)
+        reach = tool.length_m * math.cos(theta)
+        rows = band(g, pose.y_m, tool.width_m)
+        c_lo = column(g, pose.x_m)
+        c_hi = column(g, pose.x_m + reach)
+        win = self._window(pose, tool)
+        wr, wc = win
+        intact, loose = self._intact[win], self._loose[win]
+        # Footprint block inside the window (relative indices).
+        br = slice(rows.start - wr.start, rows.stop - wr.start)
+        bc = slice(c_lo - wc.start, c_hi + 1 - wc.start)
+
+        # Plate underside at each footprint column: the footprint point nearest the cell centre.
+        xs = np.minimum(np.maximum(self._xc[c_lo : c_hi + 1], pose.x_m), pose.x_m + reach)
+        zp = pose.z_m + (xs - pose.x_m) * math.tan(min(theta, math.pi / 2 - 1e-9))
+        np.maximum(zp, 0.0, out=zp)  # the box floor stops the plate
+
+        # Cells leaving the footprint: behind the trailing edge they are graded (those a lifted
+        # plate leaves beneath it are not: the pile it leaves there was dropped, not graded).
+        contact = self._contact[win]
+        leaving = contact.copy()
+        leaving[br, bc] = False
+        if leaving.any():
+            touched = self._touched[win]
+            graded_now = leaving & touched & (self._xc[wc] < pose.x_m)[None, :]
+            self._graded[win] |= graded_now
+            np.copyto(self._graded_h[win], intact + loose, where=graded_now)
+            touched &= ~leaving
+        # The reference surface is the one a cell had when it came under the plate; what the plate
+        # itself deposits into its gap afterwards travels with it and does not raise it.
+        # Material above the pre-pass surface is this pass's pile: pushed, not run over, so it is
+        # left out of the reference (its resistance is the drag and the wedge's surcharge).
+        peak = self._peak[win]
+        ent_b = ~contact[br, bc]  # entering the footprint
+        h = intact[br, bc] + loose[br, bc]
+        np.copyto(peak[br, bc], np.minimum(h, self._pre_pass[win][br, bc]), where=ent_b)
+        contact[:] = False
+        contact[br, bc] = True
+
+        touching = h >= zp - 1e-9
+        # Sinkage reference: a cell entering the footprint under the plate can be pressed from its
+        # surface down; where the surface stands above the plate as the cell enters (the front
+        # edge slicing into a pile or a bank), the part above the plate is cut, not pressed, so
+        # the reference starts at the plate.
+        ref_b = self._ref[win][br, bc]
+        np.copyto(ref_b, np.minimum(peak[br, bc], zp[None, :]), where=ent_b)
+        last = self._sub_pose
+        if last is not None:
+            # The plate coming down (angle drop or descent, beyond what the advance alone does)
+            # onto the pile it carries compacts that pile: its reference rises by the descent into
+            # material still there (so coming back down onto a surface it pressed before, after a
+            # lift, is a reload to the same sinkage, not a new one), never above it (paper Fig. 6).
+            t_old = math.tan(min(max(last.theta_rad, 0.0), math.pi / 2 - 1e-9))
+            t_new = math.tan(min(theta, math.pi / 2 - 1e-9))
+            descent = -((pose.z_m - last.z_m) + (xs - pose.x_m) * (t_new - t_old))
+            if descent.max() > 0:
+                pk = ref_b
+                pile = touching & (h > pk) & ~ent_b
+                press = np.minimum(np.maximum(descent, 0.0)[None, :], h - zp[None, :])
+                np.minimum(pk + press, h, out=pk, where=pile)
+        self._sub_pose = pose
+        # Pressure-sinkage only where the plate presses material it cannot cut away: below the
+        # repose line through the cutting edge. A plate steeper than the repose angle leaves the
+        # material under it free to slide off along its own repose face (the dead wedge carries the
+        # cut); a flatter plate (low angle, an angle drop at a summit) confines it (paper Fig. 6).
+        conf = (xs - pose.x_m) * max(self._tan_repose - math.tan(min(theta, 1.5)), 0.0)
+        sink = np.where(touching, np.minimum(ref_b - zp, conf[None, :]), 0.0)
+        np.maximum(sink, 0.0, out=sink)
+        self._touched[win][br, bc] |= touching
+
+        # Cut: loose first, then intact.
+        over = np.maximum(h - zp, 0.0)
+        lb, ib = loose[br, bc], intact[br, bc]
+        from_loose = np.minimum(over, lb)
+        from_intact = np.minimum(over - from_loose, ib)  # round-off must not dig below zero
+        lb -= from_loose
+        ib -= from_intact
+        vol_rows = (from_loose + from_intact).sum(axis=1)  # per row, in metres x cells
+
+        # Cut depth at the cutting edge (trailing column) for the wedge.
+        depth = float(np.mean(np.maximum(peak[br, bc][:, 0] - pose.z_m, 0.0)))
+
+        if vol_rows.any():
+            deposit_ahead_ref(intact, loose, br, bc, zp, vol_rows, cell, self._tan_repose, self.window_ahead_m)
+
+        # Relax the window with the footprint held by the plate.
+        for _ in range(self.relax_sweeps_per_substep):
+            relax_loose_sweep(
+                intact, loose, cell, self._tan_repose, self._order(), tol_m=self.tol_m, held=(br, bc)
+            )
+
+        # Pile: material above the pre-pass surface ahead of the cutting edge, in the band.
+        rise = (intact[br, bc.start :] + loose[br, bc.start :]) - self._pre_pass[win][br, bc.start :]
+        np.maximum(rise, 0.0, out=rise)
+        rho_a = self.material.bulk_density_kg_m3 * g.cell_area_m2
+        pile_kg = float(rise.sum()) * rho_a
+        in_contact = depth > 0 or bool(touching.any())  # pushing its pile counts too
+        plate, area = plate_contact_force_ref(sink, theta, cell, self.material, tool.width_m, sign)
+        wedge, drag = (
+            cut_and_pile_forces_ref(theta, depth, rise, cell, self.material, tool.width_m, sign)
+            if in_contact else (ContactForce(), ContactForce())
+        )
+        return ForceBreakdown(plate, wedge, drag, area, depth, pile_kg)
+
+
+def deposit_ahead_ref(
+    intact: np.ndarray,
+    loose: np.ndarray,
+    rows: slice,
+    cols: slice,
+    plate_z_m: np.ndarray,
+    volume_m: np.ndarray,
+    cell_m: float,
+    tan_repose: float,
+    ahead_m: float,
+) -> None:
+    """Put each row's cut volume in the free space ahead of its contact, in place on ``loose``.
+
+    Args:
+        intact, loose: window layers (m), ``loose`` is written.
+        rows, cols: the plate's footprint block in the window (its last column is the front edge).
+        plate_z_m: plate underside height (m) per footprint column.
+        volume_m: cut volume per footprint row, as a height over one cell (m).
+        cell_m: cell edge (m); tan_repose: tangent of the loose repose angle (-).
+        ahead_m: how far past the plate's front edge material may go (m), within the window.
+
+    First the gap under the plate ahead of the last touching cell, then the cells past the plate
+    under a back face rising from the front edge at the repose angle (steeper, the heap would roll
+    over the edge onto the plate), nearest first; what still does not fit (window edge) goes to
+    the heap's front, never back over the plate.
+    """
+    h = intact[rows, cols] + loose[rows, cols]
+    ncol = h.shape[1]
+    c_after = cols.stop
+    n_ahead = max(min(loose.shape[1] - c_after, int(math.ceil(ahead_m / cell_m))), 0)
+    cap = np.empty((h.shape[0], ncol + n_ahead))
+    under = cap[:, :ncol]
+    # The gap under the plate, only ahead of the last column the plate touches in the row.
+    np.subtract(plate_z_m, h, out=under)
+    np.maximum(under, 0.0, out=under)
+    idx = np.arange(ncol)
+    last = np.where(h >= plate_z_m - 1e-9, idx, -1).max(axis=1)
+    under *= idx[None, :] > last[:, None]
+    if n_ahead > 0:
+        past = cap[:, ncol:]
+        ahead = slice(c_after, c_after + n_ahead)
+        dist = (np.arange(1, n_ahead + 1) - 0.5) * cell_m
+        env = plate_z_m[-1] + dist * tan_repose
+        np.subtract(env[None, :], intact[rows, ahead] + loose[rows, ahead], out=past)
+        np.maximum(past, 0.0, out=past)
+    # Fill nearest first: each cell takes what is left of the row's volume after the cells before.
+    before = np.empty_like(cap)
+    before[:, 0] = 0.0
+    np.cumsum(cap[:, :-1], axis=1, out=before[:, 1:])
+    fill = np.subtract(volume_m[:, None], before, out=before)
+    np.maximum(fill, 0.0, out=fill)
+    np.minimum(fill, cap, out=fill)
+    target = loose[rows, cols.start : c_after + n_ahead]
+    target += fill
+    rest = np.maximum(volume_m - fill.sum(axis=1), 0.0)
+    if rest.any():
+        loose[rows, cols.start + target.shape[1] - 1] += rest
+
+
+def plate_contact_force_ref(
+    sinkage_m: np.ndarray,
+    theta_rad: float,
+    cell_m: float,
+    material: Material,
+    width_m: float,
+    travel_sign: float = 1.0,
+) -> tuple[ContactForce, float]:
+    """Bekker/bearing force (N) on the plate from the sinkage of each footprint cell (m).
+
+    Args:
+        sinkage_m: ``(rows, cols)`` sinkage under the footprint (m), 0 where not in contact.
+        theta_rad: plate angle (rad). cell_m: cell edge (m). width_m: plate width (m).
+        travel_sign: +1 for +x travel (friction direction).
+    Returns:
+        The force and the contact area along the plate (m^2).
+    """
+    touching = sinkage_m > 0
+    n_cells = int(np.count_nonzero(touching))
+    if n_cells == 0:
+        return ContactForce(), 0.0
+    cos_t = max(math.cos(theta_rad), 1e-3)
+    rows = max(int(np.count_nonzero(touching.any(axis=1))), 1)
+    # Contact length along the plate, and Bekker's b = smaller patch dimension.
+    length_m = n_cells / rows * cell_m / cos_t
+    b = min(width_m, length_m)
+    cap = bearing_capacity_pa(
+        material.friction_angle_rad, material.cohesion_pa, material.unit_weight_n_m3, b
+    )
+    p = bekker_pressure_pa(
+        sinkage_m[touching], b, material.bekker_n, material.bekker_kc, material.bekker_kphi, cap
+    )
+    area_cell = cell_m * cell_m / cos_t
+    normal = float(p.sum()) * area_cell
+    area = n_cells * area_cell
+    tan_d = math.tan(material.tool_friction_angle_rad)
+    s, c = math.sin(theta_rad), math.cos(theta_rad)
+    tangential = normal * tan_d + material.adhesion_pa * area
+    fx = -normal * s - travel_sign * tangential * c
+    fz = normal * c - travel_sign * tangential * s
+    return ContactForce(fx, 0.0, fz), area
+
+
+def cut_and_pile_forces_ref(
+    theta_rad: float, depth_m: float, rise_m: np.ndarray, cell_m: float, material: Material,
+    width_m: float, travel_sign: float = 1.0,
+) -> tuple[ContactForce, ContactForce]:
+    """The wedge (with the pile over it as surcharge) and the drag of the pile beyond it (N).
+
+    ``rise_m`` is the pile: material above the pre-pass surface from the cutting edge forward,
+    rows of the tool's band by columns of ``cell_m`` (m). The wedge is about
+    ``d (cot psi + cot(45 deg - phi/2))`` long; only the pile beyond it slides on the ground as a
+    body (DESIGN §4): what lies over the wedge is its surcharge already, and counting it twice
+    would double its weight.
+    """
+    psi, phi = material.repose_angle_rad, material.friction_angle_rad
+    wedge_length = depth_m * (1 / math.tan(psi) + 1 / math.tan(math.pi / 4 - phi / 2))
+    nw = max(1, int(math.ceil(wedge_length / cell_m)))
+    surcharge = float(rise_m[:, :nw].mean()) * material.unit_weight_n_m3
+    wedge = wedge_force(theta_rad, depth_m, width_m, material, surcharge)
+    beyond_kg = float(rise_m[:, nw:].sum()) * (material.bulk_density_kg_m3 * (cell_m * cell_m))
+    return wedge, drag_force(beyond_kg, material, travel_sign)
+
+
+def mckyes_force_ref(
+    alpha_rad: float,
+    delta_rad: float,
+    phi_rad: float,
+    depth_m: float,
+    width_m: float,
+    unit_weight_n_m3: float,
+    cohesion_pa: float = 0.0,
+    adhesion_pa: float = 0.0,
+    surcharge_pa: float = 0.0,
+) -> WedgeForce:
+    """Minimum-resistance McKyes wedge force on a blade (N), failure angle minimised.
+
+    Args:
+        alpha_rad: rake angle (rad), face to horizontal; may exceed pi/2 (overhanging face).
+        delta_rad: soil-blade friction angle (rad).
+        phi_rad: soil internal friction angle (rad).
+        depth_m: cutting depth d (m).
+        width_m: blade width w (m).
+        unit_weight_n_m3: gamma = rho g (N/m^3).
+        cohesion_pa, adhesion_pa: c and c_a (Pa).
+        surcharge_pa: q on the soil surface over the wedge (Pa).
+    """
+    if depth_m <= 0 or width_m <= 0:
+        return WedgeForce(0.0, math.nan, 0.0, 0.0)
+
+    idx, ng, nc, na, nq = _table(float(alpha_rad), float(delta_rad), float(phi_rad))
+    if idx.size == 0:
+        return WedgeForce(math.inf, math.nan, math.inf, math.inf)
+    f = width_m * (
+        (unit_weight_n_m3 * depth_m**2) * ng
+        + (cohesion_pa * depth_m) * nc
+        + (adhesion_pa * depth_m) * na
+        + (surcharge_pa * depth_m) * nq
+    )
+    # Non-physical factors (negative) mean the mechanism is not admissible at that beta.
+    f[f <= 0] = np.inf
+    j = int(np.argmin(f))
+    force, beta = float(f[j]), float(_BETAS[idx[j]])
+    if not math.isfinite(force):
+        return WedgeForce(math.inf, math.nan, math.inf, math.inf)
+    return WedgeForce(
+        force,
+        beta,
+        force * math.sin(alpha_rad + delta_rad),
+        force * math.cos(alpha_rad + delta_rad),
+    )
