@@ -21,6 +21,10 @@ Terzaghi, *Theoretical Soil Mechanics*, 1943):
 which for a vertical face (i = 90 deg) is ``(4 c / gamma) tan(45 deg + phi/2)``. Dry sand (c = 0)
 holds no face steeper than the repose angle. The face height is measured from the cell down its
 steep descent to the toe.
+
+The hot loops are numba kernels in plain loops (issue 12); they do the same floating-point
+operations in the same order as the numpy code they replaced (kept as the test oracle in
+``tests/sim/reference/relax_ref.py``), so their results are bit for bit the same.
 """
 
 from __future__ import annotations
@@ -28,98 +32,117 @@ from __future__ import annotations
 import functools
 import math
 
-import cv2
+import numba
 import numpy as np
+from numba import boolean, float32, float64, int64, uint8, void
 
 _SQRT2 = math.sqrt(2.0)
 
-
-#: Surface height (m) of the padding cells of the column-split layout. A pair with one padding cell
-#: never exchanges: its excess always points from the padding, whose loose layer is empty; a pair
-#: of two has no excess.
-_PAD_M = 1e300
+_F2 = float64[:, :]  # 2-D float64, any layout (the tool window is a strided view of the box)
+_B2 = boolean[:, :]
+_NO_MASK = np.zeros((0, 0), dtype=np.bool_)  # "every cell movable"
 
 
-class _SplitLayout:
-    """Scratch planes for one ``(ny, nx)`` grid in the column-split layout, with the pair views of
-    all eight sub-sweeps into them (built once per shape: a view costs about a microsecond).
+# ---------------------------------------------------------------------------------- loose flow
+@numba.njit(numba.types.UniTuple(int64, 8)(int64, int64, int64), cache=True)
+def _sub_sweep_geometry(code, ny, nx):
+    """Pairs (r, c) & (r + dr, c + dc) of sub-sweep ``code`` = direction*2 + parity, as
+    ``[r_start, r_stop, r_step, c_start, c_stop, c_step, dr, dc]``: +x pairs with c of the parity,
+    +y pairs with r of the parity, +x+y pairs with c of the parity, -x+y pairs with c of the other
+    parity (odd c for parity 0, even c >= 2 for parity 1)."""
+    k, p = code // 2, code % 2
+    if k == 0:
+        return 0, ny, 1, p, nx - 1, 2, 0, 1
+    if k == 1:
+        return p, ny - 1, 2, 0, nx, 1, 1, 0
+    if k == 2:
+        return 0, ny - 1, 1, p, nx - 1, 2, 1, 1
+    return 0, ny - 1, 1, 1 + p, nx, 2, 1, -1
 
-    Plane 0 holds the even columns, plane 1 the odd ones, ``(2, ny, nx // 2 + 1)``. Every plane row
-    ends in at least one padding cell of the odd plane, so that the pairs of a sub-sweep are one
-    offset between two flattened planes (contiguous 1-D operands are about twice as fast as
-    strided ones): a pair that wraps across a row end always has a padding cell, which never
-    exchanges (``_PAD_M``). Held cells are loaded as padding too, which spares the sweep a mask.
-    Real cells are overwritten on every use; the padding never changes.
+
+@numba.njit(float64(int64, float64, float64), cache=True)
+def _repose_drop_m(code, cell_m, tan_repose):
+    """Surface difference (m) of a pair of sub-sweep ``code`` at the repose angle: ``(dist * dx) * tan``."""
+    dist = _SQRT2 if code // 2 >= 2 else 1.0
+    return dist * cell_m * tan_repose
+
+
+@numba.njit(cache=True, inline="always")
+def _pair_flow_m(ha, hb, la, lb, drop, tol_m):
+    """Loose thickness (m) moving from b to a (negative: a to b) of a pair with surfaces ``ha``,
+    ``hb`` and loose layers ``la``, ``lb``: half the excess over the repose drop, within the loose
+    layer of the giving cell; 0 inside the dead band ``tol_m``."""
+    diff = ha - hb
+    e = abs(diff) - drop
+    if not e > tol_m:  # dead band: a converged state is a fixed point
+        return 0.0
+    t = min(math.copysign(e * 0.5, diff), la)  # a -> b within a's loose layer
+    return min(-t, lb)  # b -> a within b's
+
+
+@numba.njit(cache=True, inline="always")
+def _in_block(r, c, r0, r1, c0, c1):
+    return r0 <= r < r1 and c0 <= c < c1
+
+
+@numba.njit(
+    boolean(_F2, _F2, _F2, _B2, int64[:], float64, float64, float64, int64, int64, int64, int64), cache=True
+)
+def _sweep(intact, loose, h, fixed, order, cell_m, tan_repose, tol_m, held_r0, held_r1, held_c0, held_c1):
+    """One sweep of loose flow over the whole array, in place on ``loose``; whether anything moved.
+    ``fixed`` (empty: none) marks cells that do not exchange, as does the held block."""
+    ny, nx = intact.shape
+    masked = fixed.shape[0] > 0
+    for r in range(ny):
+        for c in range(nx):
+            h[r, c] = intact[r, c] + loose[r, c]  # kept in step with the loose layer below
+    moved = False
+    for code in order:
+        g = _sub_sweep_geometry(code, ny, nx)
+        dr, dc = g[6], g[7]
+        drop = _repose_drop_m(code, cell_m, tan_repose)
+        for ra in range(g[0], g[1], g[2]):
+            rb = ra + dr
+            for ca in range(g[3], g[4], g[5]):
+                cb = ca + dc
+                if _in_block(ra, ca, held_r0, held_r1, held_c0, held_c1) or _in_block(
+                    rb, cb, held_r0, held_r1, held_c0, held_c1
+                ):
+                    continue
+                if masked and (fixed[ra, ca] or fixed[rb, cb]):
+                    continue
+                t = _pair_flow_m(h[ra, ca], h[rb, cb], loose[ra, ca], loose[rb, cb], drop, tol_m)
+                if t != 0.0:
+                    moved = True
+                    loose[ra, ca] += t
+                    loose[rb, cb] -= t
+                    h[ra, ca] += t
+                    h[rb, cb] -= t
+    return moved
+
+
+@numba.njit(_B2(), cache=True)
+def _no_mask():
+    """An empty mask: every cell movable."""
+    return np.zeros((0, 0), dtype=np.bool_)
+
+
+@numba.njit(
+    boolean(_F2, _F2, _F2, int64[:], float64, float64, float64, int64, int64, int64, int64), cache=True
+)
+def sweep_window(intact, loose, h, order, cell_m, tan_repose, tol_m, held_r0, held_r1, held_c0, held_c1):
+    """One sweep of loose flow over a window, in place on ``loose``; whether anything moved.
+
+    An njit kernel for the sandbox's own kernels. ``intact``, ``loose``: ``(ny, nx)`` layers (m),
+    may be strided views; ``h``: scratch of at least ``(ny, nx)`` for the surface; ``order``: the 8
+    sub-sweep codes; the held block ``[held_r0, held_r1) x [held_c0, held_c1)`` (window indices,
+    empty if either range is) does not exchange (the plate's footprint).
     """
-
-    def __init__(self, ny: int, nx: int) -> None:
-        shape = (2, ny, nx // 2 + 1)
-        self.even, self.odd = (nx + 1) // 2, nx // 2  # real cells per plane row
-        self.h = np.full(shape, _PAD_M)
-        self.loose = np.zeros(shape)
-        self.pairs = [(_split_pairs(self.h, c), _split_pairs(self.loose, c)[:2]) for c in range(8)]
-
-    def _planes(self, a: np.ndarray) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
-        """Pairs (plane cells, grid cells) of the even and the odd columns of ``a`` ``(2, ny, w)``."""
-        return (a[0, :, : self.even], slice(0, None, 2)), (a[1, :, : self.odd], slice(1, None, 2))
-
-    def load(self, intact: np.ndarray, loose: np.ndarray, movable: np.ndarray | None, held: tuple | None) -> None:
-        """Copy the surface (m) and the loose layer (m) into the planes; held cells as padding."""
-        fixed = None if movable is None else ~movable
-        for (h, cols), (lp, _) in zip(self._planes(self.h), self._planes(self.loose)):
-            np.add(intact[:, cols], loose[:, cols], out=h)
-            lp[...] = loose[:, cols]
-            if fixed is not None:
-                np.copyto(h, _PAD_M, where=fixed[:, cols])
-                np.copyto(lp, 0.0, where=fixed[:, cols])
-        if held is not None:
-            for plane, block in self._blocks(held):
-                self.h[plane][block] = _PAD_M
-                self.loose[plane][block] = 0.0
-
-    def store_loose(self, out: np.ndarray, movable: np.ndarray | None, held: tuple | None) -> None:
-        """Write the loose layer (m) of the real cells (but the held ones) back into ``out``."""
-        kept = None if held is None else out[held].copy()
-        for lp, cols in self._planes(self.loose):
-            if movable is None:
-                out[:, cols] = lp
-            else:
-                np.copyto(out[:, cols], lp, where=movable[:, cols])
-        if kept is not None:
-            out[held] = kept
-
-    @staticmethod
-    def _blocks(held: tuple[slice, slice]) -> tuple[tuple[int, tuple[slice, slice]], ...]:
-        """The block of grid cells ``held`` as a block in each plane (even, odd columns)."""
-        rows, (c0, c1) = held[0], (held[1].start, held[1].stop)
-        return (0, (rows, slice((c0 + 1) // 2, (c1 + 1) // 2))), (1, (rows, slice(c0 // 2, c1 // 2)))
-
-
-@functools.lru_cache(maxsize=8)
-def _layout(ny: int, nx: int) -> _SplitLayout:
-    """The scratch layout of a grid shape, shared in the process: sweeps must not run concurrently
-    in threads (the experiment runner uses processes)."""
-    return _SplitLayout(ny, nx)
-
-
-def _split_pairs(s: np.ndarray, code: int) -> tuple[np.ndarray, np.ndarray, float]:
-    """Views of both members of every pair of sub-sweep ``code`` (direction*2 + parity) in the
-    column-split planes ``s`` (:class:`_SplitLayout`), and the distance factor."""
-    k, p = divmod(code, 2)
-    _, ny, w = s.shape
-    if k == 1:  # +y: rows p, p+2, ... with the row after; both planes at once
-        m = (ny - p) // 2
-        v = s[:, p : p + 2 * m, :].reshape(2, m, 2 * w)
-        return v[..., :w], v[..., w:], 1.0
-    e, o = s[0].reshape(-1), s[1].reshape(-1)
-    n = e.size
-    d = max(n - w - 1, 0)  # diagonal pairs with an offset of w + 1 (none in a single row)
-    if k == 0:  # +x: (r, 2j) & (r, 2j+1); parity 1: (r, 2j+1) & (r, 2j+2)
-        return (e, o, 1.0) if p == 0 else (o[: n - 1], e[1:], 1.0)
-    if k == 2:  # +x+y: (r, 2j) & (r+1, 2j+1); parity 1: (r, 2j+1) & (r+1, 2j+2)
-        return (e[: n - w], o[w:], _SQRT2) if p == 0 else (o[:d], e[n - d :], _SQRT2)
-    # -x+y: (r, 2j+1) & (r+1, 2j); parity 1: (r, 2j+2) & (r+1, 2j+1)
-    return (o[: n - w], e[w:], _SQRT2) if p == 0 else (e[1 : n - w + 1], o[w:], _SQRT2)
+    ny, nx = intact.shape
+    return _sweep(
+        intact, loose, h[:ny, :nx], _no_mask(), order, cell_m, tan_repose, tol_m,
+        held_r0, held_r1, held_c0, held_c1,
+    )
 
 
 def relax_loose_sweep(
@@ -143,41 +166,27 @@ def relax_loose_sweep(
         held: optional block ``(rows, cols)`` of cells that do not exchange, as ``movable`` False
             there (the plate's footprint; a block is cheaper than a mask). Slices with steps of 1.
     """
-    if intact.shape[0] < 1 or intact.shape[1] < 1:
+    ny, nx = intact.shape
+    if ny < 1 or nx < 1:
         return
-    layout = _layout(*intact.shape)
-    layout.load(intact, loose, movable, held)  # its surface is kept in step with its loose layer below
-    moved = False
-    for code in order:
-        (ha, hb, dist), (la, lb) = layout.pairs[code]
-        if ha.size == 0:
-            continue
-        # Signed excess over the repose difference; half of it puts the pair exactly at repose.
-        diff = ha - hb
-        e = np.abs(diff)
-        e -= dist * cell_m * tan_repose
-        active = e > tol_m  # dead band: a converged state is a fixed point
-        if not np.count_nonzero(active):
-            continue
-        e *= 0.5
-        t = np.multiply(e, active.view(np.uint8), out=e)  # a uint8 factor is cheaper than a bool
-        np.copysign(t, diff, out=t)
-        # a -> b (t > 0) within a's loose layer, b -> a (t < 0) within b's; t is negated on the
-        # way so that both caps are minima of a loose layer (no negated copy of it).
-        np.minimum(t, la, out=t)
-        np.negative(t, out=t)
-        np.minimum(t, lb, out=t)
-        if not np.count_nonzero(t):
-            continue  # every excess stands on an empty loose layer (bare steps, held cells)
-        moved = True
-        la += t
-        lb -= t
-        ha += t
-        hb -= t
-    if moved:
-        layout.store_loose(loose, movable, held)
+    r0, r1, c0, c1 = _block_bounds(held, ny, nx)
+    fixed = _NO_MASK if movable is None else ~np.asarray(movable, dtype=bool)
+    _sweep(
+        intact, loose, np.empty((ny, nx)), fixed, np.asarray(order, dtype=np.int64),
+        float(cell_m), float(tan_repose), float(tol_m), r0, r1, c0, c1,
+    )
 
 
+def _block_bounds(block: tuple[slice, slice] | None, ny: int, nx: int) -> tuple[int, int, int, int]:
+    """``(r0, r1, c0, c1)`` of a block of slices (steps of 1) of an ``(ny, nx)`` array; empty if None."""
+    if block is None:
+        return 0, 0, 0, 0
+    r0, r1, _ = block[0].indices(ny)
+    c0, c1, _ = block[1].indices(nx)
+    return r0, r1, c0, c1
+
+
+# ------------------------------------------------------------------------------ intact failure
 def culmann_stable_height_m(
     slope_rad: np.ndarray, cohesion_pa: float, phi_rad: float, unit_weight_n_m3: float
 ) -> np.ndarray:
@@ -189,22 +198,194 @@ def culmann_stable_height_m(
     return np.where(i > phi_rad + 1e-9, h, np.inf)
 
 
-_NEIGHBOURS = [(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if (dy, dx) != (0, 0)]
+@functools.lru_cache(maxsize=16)
+def _vertical_face_height_m(cohesion_pa: float, phi_rad: float, unit_weight_n_m3: float) -> float:
+    """Culmann's H_c (m) of a vertical face: the highest face any slope of the material holds."""
+    return float(culmann_stable_height_m(np.array([math.pi / 2]), cohesion_pa, phi_rad, unit_weight_n_m3)[0])
 
 
-def _walled(h: np.ndarray) -> np.ndarray:
-    """``h`` padded by one wall cell (inf) on every side (``np.pad`` costs several times more)."""
-    hp = np.full((h.shape[0] + 2, h.shape[1] + 2), np.inf)
-    hp[1:-1, 1:-1] = h
-    return hp
+@numba.njit(cache=True, inline="always")
+def _neighbour_distance(dy, dx, cell_m):
+    """Distance (m) to the neighbour ``(dy, dx)`` of the 8-neighbourhood."""
+    return (_SQRT2 if dy != 0 and dx != 0 else 1.0) * cell_m
 
 
-def _neighbour_views(padded: np.ndarray, ny: int, nx: int):
-    """For each of the 8 neighbours: (view of the neighbour values, distance factor)."""
-    return [
-        (padded[1 + dy : 1 + dy + ny, 1 + dx : 1 + dx + nx], _SQRT2 if dy and dx else 1.0)
-        for dy, dx in _NEIGHBOURS
-    ]
+@numba.njit(int64(_F2, _F2, _B2, float64, float64, float64, _F2, _F2, _B2), cache=True)
+def _repose_candidates(intact, loose, movable, cell_m, tan_repose, tol_m, h, cap, candidate):
+    """Fill ``h`` with the surface (m), ``cap`` with the lowest repose line over each cell from any
+    neighbour's surface (m; inf without neighbours: cells outside the array are walls), and
+    ``candidate`` with the cells whose intact top stands more than ``tol_m`` above it (and are
+    ``movable``; empty mask: all are); returns how many."""
+    ny, nx = intact.shape
+    masked = movable.shape[0] > 0
+    for r in range(ny):
+        for c in range(nx):
+            h[r, c] = intact[r, c] + loose[r, c]
+    n = 0
+    for r in range(ny):
+        for c in range(nx):
+            lowest = np.inf
+            for dy in range(-1, 2):
+                for dx in range(-1, 2):
+                    rn, cn = r + dy, c + dx
+                    if (dy == 0 and dx == 0) or rn < 0 or rn >= ny or cn < 0 or cn >= nx:
+                        continue
+                    lowest = min(lowest, h[rn, cn] + _neighbour_distance(dy, dx, cell_m) * tan_repose)
+            cap[r, c] = lowest
+            fails = intact[r, c] > lowest + tol_m and (not masked or movable[r, c])
+            candidate[r, c] = fails
+            n += fails
+    return n
+
+
+@numba.njit(float64[:](_F2, _F2, int64[:], int64[:], float64), cache=True)
+def _steepest(intact, h, rows, cols, cell_m):
+    """Steepest gradient (-) from the intact top of cells ``(rows, cols)`` down to a neighbour's
+    surface ``h`` (m); -inf without neighbours."""
+    ny, nx = h.shape
+    steep = np.full(rows.size, -np.inf)
+    for k in range(rows.size):
+        r, c = rows[k], cols[k]
+        for dy in range(-1, 2):
+            for dx in range(-1, 2):
+                rn, cn = r + dy, c + dx
+                if (dy == 0 and dx == 0) or rn < 0 or rn >= ny or cn < 0 or cn >= nx:
+                    continue
+                steep[k] = max(steep[k], (intact[r, c] - h[rn, cn]) / _neighbour_distance(dy, dx, cell_m))
+    return steep
+
+
+@numba.njit(void(float32[:], int64, float32[:]), cache=True)
+def _running_min(src, k, dst):
+    """``dst[i] = min(src[i-k : i+k+1])`` with the ends replicated (exact: van Herk / Gil-Werman,
+    block prefix and suffix minima over the padded line)."""
+    n = src.size
+    w = 2 * k + 1
+    m = (n + 2 * k + w - 1) // w * w
+    pad = np.empty(m, np.float32)
+    for j in range(m):
+        pad[j] = src[min(max(j - k, 0), n - 1)]
+    prefix = np.empty(m, np.float32)
+    suffix = np.empty(m, np.float32)
+    for b in range(0, m, w):
+        prefix[b] = pad[b]
+        for j in range(b + 1, b + w):
+            prefix[j] = min(prefix[j - 1], pad[j])
+        suffix[b + w - 1] = pad[b + w - 1]
+        for j in range(b + w - 2, b - 1, -1):
+            suffix[j] = min(suffix[j + 1], pad[j])
+    for i in range(n):
+        dst[i] = min(suffix[i], prefix[i + w - 1])
+
+
+@numba.njit(float32[:, :](_F2, int64), cache=True)
+def _lowest_within(h, k):
+    """Lowest surface (m, float32) within ``k`` cells (Chebyshev) of each cell: the float32 erosion
+    with a ``(2k+1)^2`` window and replicated borders that the cohesive check used (a minimum is
+    separable and exact, so rows then columns give the same)."""
+    ny, nx = h.shape
+    rows = np.empty((ny, nx), np.float32)
+    line, out = np.empty(nx, np.float32), np.empty(nx, np.float32)
+    for r in range(ny):
+        for c in range(nx):
+            line[c] = np.float32(h[r, c])
+        _running_min(line, k, out)
+        rows[r, :] = out
+    lowest = np.empty((ny, nx), np.float32)
+    col, out = np.empty(ny, np.float32), np.empty(ny, np.float32)
+    for c in range(nx):
+        col[:] = rows[:, c]
+        _running_min(col, k, out)
+        lowest[:, c] = out
+    return lowest
+
+
+@numba.njit(float64[:, :](_F2, float64, float64, int64), cache=True)
+def _toe_heights_m(h, cell_m, tan_repose, iters):
+    """Surface (m) at the toe of each cell's steep descent: the lowest surface reachable by at most
+    ``iters`` steps to neighbours lower than the repose drop (Jacobi iteration, stopped early when
+    nothing changes; cells outside the array are walls)."""
+    ny, nx = h.shape
+    down = np.zeros((ny, nx), np.uint8)  # bit per neighbour: steep descent towards it
+    for r in range(ny):
+        for c in range(nx):
+            bit = 0
+            for dy in range(-1, 2):
+                for dx in range(-1, 2):
+                    if dy == 0 and dx == 0:
+                        continue
+                    rn, cn = r + dy, c + dx
+                    if 0 <= rn < ny and 0 <= cn < nx:
+                        if h[r, c] - h[rn, cn] > _neighbour_distance(dy, dx, cell_m) * tan_repose:
+                            down[r, c] |= np.uint8(1 << bit)
+                    bit += 1
+    toe = h.copy()
+    new = np.empty((ny, nx))
+    for _ in range(iters):
+        changed = False
+        for r in range(ny):
+            for c in range(nx):
+                low = toe[r, c]
+                bits = down[r, c]
+                if bits:
+                    bit = 0
+                    for dy in range(-1, 2):
+                        for dx in range(-1, 2):
+                            if dy == 0 and dx == 0:
+                                continue
+                            if bits & (1 << bit):
+                                low = min(low, toe[r + dy, c + dx])
+                            bit += 1
+                new[r, c] = low
+                changed |= low != toe[r, c]
+        if not changed:
+            break
+        toe, new = new, toe
+    return toe
+
+
+@numba.njit(int64(_F2, _F2, int64[:], int64[:], float64[:], float64, float64, int64, _B2), cache=True)
+def _cohesive_fails(intact, h, rows, cols, h_c, cell_m, tan_repose, iters, candidate):
+    """Keep as ``candidate`` only the cells ``(rows, cols)`` whose face, down the steep descent to the
+    toe (at most ``iters`` cells), exceeds their Culmann height ``h_c`` (m); returns how many.
+
+    A cheap necessary condition first: the toe is no lower than the lowest surface within ``iters``
+    cells (float32, with a 1 um allowance for the rounding); the toes are then traced on the
+    bounding box of the survivors grown by ``iters``, where they can reach."""
+    ny, nx = h.shape
+    lowest = _lowest_within(h, iters)
+    r0, r1, c0, c1 = ny, -1, nx, -1
+    for k in range(rows.size):
+        r, c = rows[k], cols[k]
+        keep = intact[r, c] - np.float64(lowest[r, c]) + 1e-6 > h_c[k]
+        candidate[r, c] = keep
+        if keep:
+            r0, r1, c0, c1 = min(r0, r), max(r1, r), min(c0, c), max(c1, c)
+    if r1 < 0:
+        return 0
+    sr, sc = max(r0 - iters, 0), max(c0 - iters, 0)
+    toe = _toe_heights_m(h[sr : r1 + iters + 1, sc : c1 + iters + 1], cell_m, tan_repose, iters)
+    n = 0
+    for k in range(rows.size):
+        r, c = rows[k], cols[k]
+        if candidate[r, c]:
+            keep = intact[r, c] - toe[r - sr, c - sc] > h_c[k]
+            candidate[r, c] = keep
+            n += keep
+    return n
+
+
+@numba.njit(void(_F2, _F2, _F2, _B2, _F2), cache=True)
+def _convert(intact, loose, cap, candidate, converted):
+    """Turn the intact material of the candidates above their repose line ``cap`` loose (m)."""
+    ny, nx = intact.shape
+    for r in range(ny):
+        for c in range(nx):
+            if candidate[r, c]:
+                t = min(max(intact[r, c] - max(cap[r, c], 0.0), 0.0), intact[r, c])
+                converted[r, c] = t
+                intact[r, c] -= t
+                loose[r, c] += t
 
 
 def fail_intact(
@@ -227,86 +408,140 @@ def fail_intact(
     the array count as walls (never lower).
     """
     ny, nx = intact.shape
-    h = intact + loose
-    hp = _walled(h)
-    cap = np.full_like(h, np.inf)  # lowest repose line over the cell from any neighbour
-    for hn, f in _neighbour_views(hp, ny, nx):
-        dist = f * cell_m
-        np.minimum(cap, hn + dist * tan_repose, out=cap)
-    candidate = intact > cap + tol_m
-    if movable is not None:
-        candidate &= movable
-    if not candidate.any():
-        return np.zeros_like(h)
+    converted = np.zeros((ny, nx))
+    if ny < 1 or nx < 1:
+        return converted
+    h, cap, candidate = np.empty((ny, nx)), np.empty((ny, nx)), np.empty((ny, nx), dtype=bool)
+    mask = _NO_MASK if movable is None else np.asarray(movable, dtype=bool)
+    cell_m, tan_repose = float(cell_m), float(tan_repose)
+    if not _repose_candidates(intact, loose, mask, cell_m, tan_repose, float(tol_m), h, cap, candidate):
+        return converted
     if cohesion_pa > 0:
         h_max_face = _vertical_face_height_m(cohesion_pa, phi_rad, unit_weight_n_m3)
         iters = int(min(200, math.ceil(h_max_face / (cell_m * tan_repose)) + 2))
-        # Cheap necessary condition first: a descent of at most `iters` cells cannot end lower than
-        # the lowest surface within `iters` cells, so the face is at most intact minus that minimum.
-        k = 2 * iters + 1
-        kernel = np.ones((k, k), np.uint8)
-        lowest = cv2.erode(h.astype(np.float32), kernel, borderType=cv2.BORDER_REPLICATE)
-        # H_c at the cell's steepest slope, needed at the candidates only (inf elsewhere).
-        r, c = np.nonzero(candidate)
-        h_c = np.full_like(h, np.inf)
-        h_c[r, c] = culmann_stable_height_m(
-            np.arctan(_steepest(intact, hp, r, c, cell_m)), cohesion_pa, phi_rad, unit_weight_n_m3
-        )
-        candidate &= intact - lowest + 1e-6 > h_c
-        if not candidate.any():
-            return np.zeros_like(h)
-        # Only the neighbourhood of the candidates can matter: work on their bounding box.
-        ys, xs = np.nonzero(candidate)
-        sub = (
-            slice(max(ys.min() - iters, 0), ys.max() + iters + 1),
-            slice(max(xs.min() - iters, 0), xs.max() + iters + 1),
-        )
-        fails = np.zeros_like(candidate)
-        fails[sub] = _cohesive_fails(intact[sub], h[sub], h_c[sub], candidate[sub], cell_m, tan_repose, iters)
-        candidate = fails
-        if not candidate.any():
-            return np.zeros_like(h)
-    converted = np.where(candidate, intact - np.maximum(cap, 0.0), 0.0)
-    converted = np.minimum(np.maximum(converted, 0.0), intact)
-    intact -= converted
-    loose += converted
+        rows, cols = np.nonzero(candidate)
+        rows, cols = rows.astype(np.int64), cols.astype(np.int64)
+        # numpy's arctan (SIMD) differs from libm's in the last bit now and then: H_c is computed
+        # by numpy as before, between the kernels.
+        steep = _steepest(intact, h, rows, cols, cell_m)
+        h_c = culmann_stable_height_m(np.arctan(steep), cohesion_pa, phi_rad, unit_weight_n_m3)
+        if not _cohesive_fails(intact, h, rows, cols, h_c, cell_m, tan_repose, iters, candidate):
+            return converted
+    _convert(intact, loose, cap, candidate, converted)
     return converted
 
 
-@functools.lru_cache(maxsize=16)
-def _vertical_face_height_m(cohesion_pa: float, phi_rad: float, unit_weight_n_m3: float) -> float:
-    """Culmann's H_c (m) of a vertical face: the highest face any slope of the material holds."""
-    return float(culmann_stable_height_m(np.array([math.pi / 2]), cohesion_pa, phi_rad, unit_weight_n_m3)[0])
+# ------------------------------------------------------------------------- relaxation to rest
+#: Edge (cells) of the tiles whose pairs the relaxation to rest skips while they are known at rest.
+_TILE = 8
+_ALL_CODES = 0xFF
 
 
-def _steepest(intact: np.ndarray, hp: np.ndarray, r: np.ndarray, c: np.ndarray, cell_m: float) -> np.ndarray:
-    """Steepest intact-to-neighbour-surface gradient (-) at cells ``(r, c)``; ``hp`` is the surface
-    (m) padded by one wall cell (inf) on every side."""
-    top = intact[r, c]
-    steep = np.full(r.size, -np.inf)
-    for dy, dx in _NEIGHBOURS:
-        dist = (_SQRT2 if dy and dx else 1.0) * cell_m
-        np.maximum(steep, (top - hp[r + 1 + dy, c + 1 + dx]) / dist, out=steep)
-    return steep
+@numba.njit(cache=True, inline="always")
+def _disturb(dirty, r, c):
+    """Cell ``(r, c)`` changed: every pair it is in may exchange again. A pair belongs to the tile
+    of its first cell, which is the cell or its neighbour left, above or diagonally above."""
+    nty, ntx = dirty.shape
+    for tr in range(max(r - 1, 0) // _TILE, min(r // _TILE, nty - 1) + 1):
+        for tc in range(max(c - 1, 0) // _TILE, min((c + 1) // _TILE, ntx - 1) + 1):
+            dirty[tr, tc] = _ALL_CODES
 
 
-def _cohesive_fails(intact, h, h_c, candidate, cell_m, tan_repose, iters):
-    """Candidates whose face (down the steep descent to the toe, at most ``iters`` cells) exceeds
-    their Culmann height ``h_c`` (m)."""
-    ny, nx = h.shape
-    hp = _walled(h)
-    downs = [(h - hn) > f * cell_m * tan_repose for hn, f in _neighbour_views(hp, ny, nx)]
-    tp = hp.copy()  # padded toe heights; the pad stays inf
-    toe = tp[1:-1, 1:-1]
-    views = [v for v, _ in _neighbour_views(tp, ny, nx)]
-    for _ in range(iters):
-        new = toe.copy()
-        for v, down in zip(views, downs):
-            np.minimum(new, v, out=new, where=down)
-        if np.array_equal(new, toe):
-            break
-        toe[...] = new
-    return candidate & (intact - toe > h_c)
+@numba.njit(
+    int64(
+        float64[:, ::1], float64[:, ::1], float64[:, ::1], uint8[:, ::1], int64[:, ::1], int64[:], float64[:],
+        int64[:], int64, int64[:], float64, float64, float64, int64[:],
+    ),
+    cache=True,
+)
+def _rest_sweep(intact, loose, h, dirty, stamp, touched, before, order, sweep, win, cell_m, tan_repose, tol_m, changed):
+    """One sweep of loose flow on the window ``win = [r0, r1, c0, c1]`` of the whole arrays, exactly
+    as :func:`relax_loose_sweep` on that window, skipping the tiles known at rest.
+
+    Invariants between sweeps: ``h`` is ``intact + loose`` (m); a tile's bit ``code`` in ``dirty``
+    (the sub-sweep of the whole arrays, ``direction*2 + parity``)
+    is clear only if every pair of that sub-sweep in the tile was evaluated on the current values
+    and did not exchange (so evaluating it again is a no-op). ``stamp``, ``touched``, ``before``:
+    the cells this sweep changed (first change: its number) and their loose layer before (m).
+    Writes the bounding box of the cells whose loose layer changed to ``changed``; returns how many.
+    """
+    ny, nx = loose.shape
+    wr0, wr1, wc0, wc1 = win[0], win[1], win[2], win[3]
+    n_touched = 0
+    for code in order:
+        # The parities are the window's: as pairs of the whole arrays, the sub-sweep is the one
+        # whose first cells have the parity shifted by the window's origin.
+        k = code // 2
+        shift = wr0 if k == 1 else wc0
+        pairs = 2 * k + (code + shift) % 2
+        g = _sub_sweep_geometry(pairs, ny, nx)
+        dr, dc = g[6], g[7]
+        bit = np.uint8(1 << pairs)
+        drop = _repose_drop_m(code, cell_m, tan_repose)
+        # Pair starts inside the window with their partner inside it too.
+        lo_r, hi_r = wr0, wr1 - dr
+        lo_c, hi_c = max(wc0, wc0 - dc), min(wc1, wc1 - dc)
+        for tr in range(wr0 // _TILE, (wr1 - 1) // _TILE + 1):
+            t_r0, t_r1 = tr * _TILE, min(tr * _TILE + _TILE, ny)
+            for tc in range(wc0 // _TILE, (wc1 - 1) // _TILE + 1):
+                if not dirty[tr, tc] & bit:
+                    continue
+                t_c0, t_c1 = tc * _TILE, min(tc * _TILE + _TILE, nx)
+                # The tile's pairs (those with a partner in the array) and those the window holds.
+                ra0, ra1 = max(t_r0, g[0]), min(t_r1, g[1])
+                ca0, ca1 = max(t_c0, g[3]), min(t_c1, g[4])
+                ea0, ea1 = max(ra0, lo_r), min(ra1, hi_r)
+                eb0, eb1 = max(ca0, lo_c), min(ca1, hi_c)
+                complete = (ea0 <= ra0 and ea1 >= ra1 and eb0 <= ca0 and eb1 >= ca1) or ra0 >= ra1 or ca0 >= ca1
+                if complete:
+                    dirty[tr, tc] &= ~bit
+                # First pair start of the sub-sweep's parity in the tile.
+                r_first = ea0 + (g[0] - ea0) % g[2]
+                c_first = eb0 + (g[3] - eb0) % g[5]
+                for ra in range(r_first, ea1, g[2]):
+                    rb = ra + dr
+                    for ca in range(c_first, eb1, g[5]):
+                        cb = ca + dc
+                        t = _pair_flow_m(h[ra, ca], h[rb, cb], loose[ra, ca], loose[rb, cb], drop, tol_m)
+                        if t == 0.0:
+                            continue
+                        for r, c in ((ra, ca), (rb, cb)):
+                            if stamp[r, c] != sweep:
+                                stamp[r, c] = sweep
+                                touched[n_touched] = r * nx + c
+                                before[n_touched] = loose[r, c]
+                                n_touched += 1
+                            _disturb(dirty, r, c)
+                        loose[ra, ca] += t
+                        loose[rb, cb] -= t
+                        h[ra, ca] += t
+                        h[rb, cb] -= t
+    # The next sweep starts from intact + loose, which may differ in the last bit from the surface
+    # kept in step above: where it does, the pairs were evaluated on other values.
+    changed[:] = (ny, -1, nx, -1)
+    n_changed = 0
+    for k in range(n_touched):
+        r, c = touched[k] // nx, touched[k] % nx
+        fresh = intact[r, c] + loose[r, c]
+        if fresh != h[r, c]:
+            h[r, c] = fresh
+            _disturb(dirty, r, c)
+        if loose[r, c] != before[k]:
+            n_changed += 1
+            changed[0], changed[1] = min(changed[0], r), max(changed[1], r + 1)
+            changed[2], changed[3] = min(changed[2], c), max(changed[3], c + 1)
+    return n_changed
+
+
+@numba.njit(void(float64[:, ::1], float64[:, ::1], float64[:, ::1], uint8[:, ::1], _F2, int64, int64), cache=True)
+def _refresh_failed(intact, loose, h, dirty, converted, r0, c0):
+    """Intact material turned loose in the window at ``(r0, c0)`` (``converted``, m): refresh the
+    surface there and mark its pairs as possibly unstable."""
+    for r in range(converted.shape[0]):
+        for c in range(converted.shape[1]):
+            if converted[r, c] > 0:
+                h[r0 + r, c0 + c] = intact[r0 + r, c0 + c] + loose[r0 + r, c0 + c]
+                _disturb(dirty, r0 + r, c0 + c)
 
 
 def _changed_box(mask: np.ndarray, at: tuple[int, int, int, int]) -> tuple[int, int, int, int] | None:
@@ -346,12 +581,16 @@ def relax_to_rest(
     shuffled sub-sweep order. The first sweep covers ``region`` (default: everything); later sweeps
     cover only the bounding box of the cells that changed in the previous one, plus one cell: a
     pair neither of whose cells changed cannot have become unstable, so the fixed point is the same.
+    Within that box, tiles of pairs evaluated since their cells last changed are skipped (evaluating
+    them again would move nothing), which leaves the result bit for bit that of full sweeps.
+    ``intact`` and ``loose`` must be C-contiguous (the sandbox's arrays are).
     """
     ny, nx = intact.shape
     r_sl, c_sl = region or (slice(None), slice(None))
     r0, r1, _ = r_sl.indices(ny)
     c0, c1, _ = c_sl.indices(nx)
     box = (r0, r1, c0, c1)
+    cell_m, tan_repose, tol_m = float(cell_m), float(tan_repose), float(tol_m)
 
     def fail(b) -> tuple | None:
         win = (slice(b[0], b[1]), slice(b[2], b[3]))
@@ -361,16 +600,25 @@ def relax_to_rest(
         if not conv.any():
             return None
         failed[win] += conv
+        _refresh_failed(intact, loose, h, dirty, conv, b[0], b[2])
         return _changed_box(conv > 0, b)
 
+    if r0 >= r1 or c0 >= c1:
+        return 1
+    h = intact + loose
+    dirty = np.full((-(-ny // _TILE), -(-nx // _TILE)), _ALL_CODES, dtype=np.uint8)
+    stamp = np.zeros((ny, nx), dtype=np.int64)
+    touched, before = np.empty(ny * nx, dtype=np.int64), np.empty(ny * nx)
+    win, changed_at = np.empty(4, dtype=np.int64), np.empty(4, dtype=np.int64)
     fail(box)
     active = box
     for sweep in range(1, max_sweeps + 1):
-        win = (slice(active[0], active[1]), slice(active[2], active[3]))
-        part = loose[win]
-        before = part.copy()
-        relax_loose_sweep(intact[win], part, cell_m, tan_repose, order(), tol_m=tol_m)
-        changed = _changed_box(part != before, active)
+        win[:] = active
+        n_changed = _rest_sweep(
+            intact, loose, h, dirty, stamp, touched, before, np.asarray(order(), dtype=np.int64), sweep,
+            win, cell_m, tan_repose, tol_m, changed_at,
+        )
+        changed = tuple(int(v) for v in changed_at) if n_changed else None
         # Failure checks are costly (cohesive faces): every 32 sweeps and at the end.
         if sweep % 32 == 0 or changed is None:
             conv = fail(active if changed is not None else box)
