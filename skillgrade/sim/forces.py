@@ -113,27 +113,45 @@ def plate_contact_force(
     Returns:
         The force and the contact area along the plate (m^2).
     """
-    n_c, _, n_gamma = bearing_factors(material.friction_angle_rad)
-    normal, n_cells = _bekker_normal_load(
+    normal, n_cells = bekker_normal_load(
         np.ascontiguousarray(sinkage_m, dtype=float), cell_m, max(math.cos(theta_rad), 1e-3), width_m,
-        material.bekker_n, material.bekker_kc, material.bekker_kphi,
-        material.cohesion_pa, material.unit_weight_n_m3, n_c, n_gamma,
+        *bekker_constants(material),
     )
+    return plate_force_from_load(normal, n_cells, theta_rad, cell_m, material, travel_sign)
+
+
+def bekker_constants(material: Material) -> tuple[float, ...]:
+    """The material's scalars of :func:`bekker_normal_load`: Bekker's n, k_c, k_phi, the cohesion
+    (Pa), the unit weight (N/m^3) and Vesic's N_c and N_gamma."""
+    n_c, _, n_gamma = bearing_factors(material.friction_angle_rad)
+    return (
+        material.bekker_n, material.bekker_kc, material.bekker_kphi, material.cohesion_pa,
+        material.unit_weight_n_m3, n_c, n_gamma,
+    )
+
+
+def plate_force_from_load(
+    normal_n: float, n_cells: int, theta_rad: float, cell_m: float, material: Material, travel_sign: float = 1.0
+) -> tuple[ContactForce, float]:
+    """The plate force (N) and contact area (m^2) of a normal load ``normal_n`` (N) over ``n_cells``
+    footprint cells: the pressure along ``(-sin, cos)``, sliding friction and adhesion against the
+    motion along the plate."""
     if n_cells == 0:
         return ContactForce(), 0.0
     area = n_cells * (cell_m * cell_m / max(math.cos(theta_rad), 1e-3))
     tan_d = math.tan(material.tool_friction_angle_rad)
     s, c = math.sin(theta_rad), math.cos(theta_rad)
-    tangential = normal * tan_d + material.adhesion_pa * area
-    fx = -normal * s - travel_sign * tangential * c
-    fz = normal * c - travel_sign * tangential * s
+    tangential = normal_n * tan_d + material.adhesion_pa * area
+    fx = -normal_n * s - travel_sign * tangential * c
+    fz = normal_n * c - travel_sign * tangential * s
     return ContactForce(fx, 0.0, fz), area
 
 
 @numba.njit(cache=True)
-def _bekker_normal_load(sinkage, cell_m, cos_t, width_m, n, k_c, k_phi, cohesion_pa, unit_weight, n_c, n_gamma):
+def bekker_normal_load(sinkage, cell_m, cos_t, width_m, n, k_c, k_phi, cohesion_pa, unit_weight, n_c, n_gamma):
     """Normal load (N) of Bekker's pressure capped by bearing capacity over the cells with positive
-    sinkage (m), and how many there are (:mod:`skillgrade.sim.plate_contact`'s formulas)."""
+    sinkage (m), and how many there are (:mod:`skillgrade.sim.plate_contact`'s formulas; ``cos_t``
+    is the plate angle's cosine, floored at 1e-3, ``width_m`` the plate width)."""
     rows, cols = sinkage.shape
     n_cells = 0
     rows_touching = 0
@@ -225,19 +243,35 @@ def cut_and_pile_forces(
     body (DESIGN §4): what lies over the wedge is its surcharge already, and counting it twice
     would double its weight.
     """
+    over_wedge, beyond = split_pile(np.ascontiguousarray(rise_m, dtype=float), wedge_cells(depth_m, cell_m, material))
+    return wedge_and_drag(theta_rad, depth_m, over_wedge, beyond, cell_m, material, width_m, travel_sign)
+
+
+def wedge_length_factor(material: Material) -> float:
+    """The wedge's length per metre of cut depth (-): ``cot psi + cot(45 deg - phi/2)``."""
     psi, phi = material.repose_angle_rad, material.friction_angle_rad
-    wedge_length = depth_m * (1 / math.tan(psi) + 1 / math.tan(math.pi / 4 - phi / 2))
-    nw = max(1, int(math.ceil(wedge_length / cell_m)))
-    rise = np.ascontiguousarray(rise_m, dtype=float)
-    over_wedge, beyond = _split_pile(rise, nw)
-    surcharge = over_wedge * material.unit_weight_n_m3
+    return 1 / math.tan(psi) + 1 / math.tan(math.pi / 4 - phi / 2)
+
+
+def wedge_cells(depth_m: float, cell_m: float, material: Material) -> int:
+    """How many cells (at least one) of the pile ahead of the edge lie over the cutting wedge."""
+    return max(1, int(math.ceil(depth_m * wedge_length_factor(material) / cell_m)))
+
+
+def wedge_and_drag(
+    theta_rad: float, depth_m: float, over_wedge_m: float, beyond_m: float, cell_m: float, material: Material,
+    width_m: float, travel_sign: float = 1.0,
+) -> tuple[ContactForce, ContactForce]:
+    """The wedge force under the pile's mean height ``over_wedge_m`` (m) over it, and the drag of
+    the pile beyond it (``beyond_m``: m x cells), in N."""
+    surcharge = over_wedge_m * material.unit_weight_n_m3
     wedge = wedge_force(theta_rad, depth_m, width_m, material, surcharge)
-    beyond_kg = beyond * (material.bulk_density_kg_m3 * (cell_m * cell_m))
+    beyond_kg = beyond_m * (material.bulk_density_kg_m3 * (cell_m * cell_m))
     return wedge, drag_force(beyond_kg, material, travel_sign)
 
 
 @numba.njit(cache=True)
-def _split_pile(rise_m, wedge_cells):
+def split_pile(rise_m, wedge_cells):
     """Mean pile height (m) over the first ``wedge_cells`` columns, and the pile beyond them (m x
     cells), summed as NumPy would (:mod:`skillgrade.sim.summation`)."""
     rows, cols = rise_m.shape

@@ -50,12 +50,14 @@ import math
 import numpy as np
 
 from skillgrade.sim.events import AccumulationRecord, EventThresholds, GroundTruthLog, pass_events
-from skillgrade.sim.forces import ContactForce, ForceBreakdown, cut_and_pile_forces, pile_rise, plate_contact_force
+from skillgrade.sim.forces import (
+    ContactForce, ForceBreakdown, bekker_constants, plate_force_from_load, wedge_and_drag, wedge_length_factor,
+)
 from skillgrade.sim.footprint import band, column, tool_window
 from skillgrade.sim.materials import Material
-from skillgrade.sim.plate_cut import cut_under_plate
-from skillgrade.sim.plate_pass import deposit_rows, release_ahead
-from skillgrade.sim.relax import fail_intact, relax_loose_sweep, relax_to_rest
+from skillgrade.sim.plate_pass import release_ahead
+from skillgrade.sim.relax import fail_intact, relax_to_rest
+from skillgrade.sim.substep import plate_substep
 from skillgrade.world_model.heightmap import GridSpec, HeightMap
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
 
@@ -115,6 +117,10 @@ class SandBox:
         self._graded_h = np.zeros(shape)
         self._failed = np.zeros(shape)  # intact thickness turned loose this pass (m)
         self._pre_pass = np.zeros(shape)
+        self._scratch = np.zeros(shape)  # the relaxation's surface in the tool window (m)
+        self._ahead_cells = int(math.ceil(self.window_ahead_m / grid.cell_m))
+        self._bekker = bekker_constants(material)
+        self._wedge_k = wedge_length_factor(material)
         self._pose: ToolPose | None = None
         self._sub_pose: ToolPose | None = None
         self._worked_rows: slice | None = None  # the band of the track the plate last worked
@@ -283,8 +289,6 @@ class SandBox:
         c_lo = column(g, pose.x_m)
         c_hi = column(g, pose.x_m + reach)
         wr, wc = self._window(pose, tool)
-        r0, r1 = rows.start, rows.stop
-        nrow, ncol = r1 - r0, c_hi + 1 - c_lo
         tan_theta = math.tan(min(theta, math.pi / 2 - 1e-9))
         last = self._sub_pose
         if last is None:
@@ -295,36 +299,23 @@ class SandBox:
         self._sub_pose = pose
         # Pressure-sinkage only below the repose line through the cutting edge (module docstring).
         conf_k = max(self._tan_repose - math.tan(min(theta, 1.5)), 0.0)
-        zp, sink, vol_rows = np.empty(ncol), np.empty((nrow, ncol)), np.empty(nrow)
-        depth, touching = cut_under_plate(
+        orders = np.empty((self.relax_sweeps_per_substep, 8), dtype=np.int64)
+        for k in range(self.relax_sweeps_per_substep):
+            orders[k] = self._order()
+        depth, touching, pile, normal, n_cells, over_wedge, beyond = plate_substep(
             self._intact, self._loose, self._peak, self._ref, self._contact, self._touched,
-            self._graded, self._graded_h, self._pre_pass, self._xc,
-            wr.start, wr.stop, wc.start, wc.stop, r0, r1, c_lo, c_hi,
+            self._graded, self._graded_h, self._pre_pass, self._scratch, self._xc,
+            wr.start, wr.stop, wc.start, wc.stop, rows.start, rows.stop, c_lo, c_hi,
             pose.x_m, pose.x_m + reach, pose.z_m, tan_theta, last is not None, dz_last, dtan_last, conf_k,
-            zp, sink, vol_rows,
+            orders, cell, self._tan_repose, self.tol_m, self._ahead_cells,
+            max(math.cos(theta), 1e-3), tool.width_m, *self._bekker, self._wedge_k,
         )
-        if vol_rows.any():
-            deposit_rows(
-                self._intact, self._loose, r0, r1, c_lo, c_hi, wc.stop, zp, vol_rows, cell,
-                self._tan_repose, int(math.ceil(self.window_ahead_m / cell)),
-            )
-
-        # Relax the window with the footprint held by the plate.
-        win = (wr, wc)
-        held = (slice(r0 - wr.start, r1 - wr.start), slice(c_lo - wc.start, c_hi + 1 - wc.start))
-        for _ in range(self.relax_sweeps_per_substep):
-            relax_loose_sweep(
-                self._intact[win], self._loose[win], cell, self._tan_repose, self._order(), tol_m=self.tol_m, held=held
-            )
-
-        # Pile: material above the pre-pass surface ahead of the cutting edge, in the band.
-        rise = np.empty((nrow, wc.stop - c_lo))
-        pile = pile_rise(self._intact, self._loose, self._pre_pass, r0, r1, c_lo, wc.stop, rise)
-        pile_kg = pile * (self.material.bulk_density_kg_m3 * g.cell_area_m2)
+        m = self.material
+        pile_kg = pile * (m.bulk_density_kg_m3 * g.cell_area_m2)
+        plate, area = plate_force_from_load(normal, n_cells, theta, cell, m, sign)
         in_contact = depth > 0 or touching  # pushing its pile counts too
-        plate, area = plate_contact_force(sink, theta, cell, self.material, tool.width_m, sign)
         wedge, drag = (
-            cut_and_pile_forces(theta, depth, rise, cell, self.material, tool.width_m, sign)
+            wedge_and_drag(theta, depth, over_wedge, beyond, cell, m, tool.width_m, sign)
             if in_contact else (ContactForce(), ContactForce())
         )
         return ForceBreakdown(plate, wedge, drag, area, depth, pile_kg)

@@ -1,0 +1,69 @@
+"""The compiled part of one physics sub-step of the plate (DESIGN §4 steps 1-5), as one numba call.
+
+:meth:`skillgrade.sim.sandbox.SandBox.step` moves the plate in sub-steps of at most half a cell,
+about one per control cycle; each used to cost some sixty NumPy calls, and each compiled piece
+called from Python still costs a dispatch. :func:`plate_substep` runs the pieces back to back in
+one call: the cut under the plate (:mod:`skillgrade.sim.plate_cut`), the deposit ahead of it
+(:mod:`skillgrade.sim.plate_pass`), the loose-flow sweeps of the tool window with the footprint
+held (:mod:`skillgrade.sim.relax`), the pile ahead of the edge and the plate's Bekker load
+(:mod:`skillgrade.sim.forces`). What it returns are the inputs of the force laws, which the
+sandbox evaluates in Python (they are a handful of scalars).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from skillgrade.sim.forces import bekker_normal_load, pile_rise, split_pile
+from skillgrade.sim.plate_cut import cut_under_plate
+from skillgrade.sim.plate_pass import deposit_rows
+from skillgrade.sim.relax import sweep_window
+
+
+@numba.njit(cache=True)
+def plate_substep(
+    intact, loose, peak, ref, contact, touched, graded, graded_h, pre_pass, scratch, xc,
+    wr0, wr1, wc0, wc1, r0, r1, c0, c1,
+    x, x_end, z, tan_theta, has_last, dz_last, dtan_last, conf_k,
+    orders, cell_m, tan_repose, tol_m, ahead_cells,
+    cos_theta, width_m, bekker_n, k_c, k_phi, cohesion_pa, unit_weight, n_c, n_gamma, wedge_k,
+):
+    """One sub-step in place on the box arrays (see :func:`~skillgrade.sim.plate_cut.cut_under_plate`
+    for the layers, the window ``wr0:wr1, wc0:wc1`` and the footprint ``r0:r1, c0..c1``).
+
+    ``orders``: ``(sweeps, 8)`` sub-sweep orders of the window's loose-flow sweeps; ``scratch``: a
+    box-sized float64 plane for their surface. ``ahead_cells``: how far ahead of the front edge the
+    deposit may reach. ``cos_theta`` ... ``n_gamma``: the plate's Bekker load
+    (:func:`~skillgrade.sim.forces.bekker_normal_load`); ``wedge_k``: the wedge's length per metre
+    of cut depth.
+
+    Returns ``(cut depth m, touching, pile m x cells, plate normal load N, plate cells in contact,
+    mean pile height over the wedge m, pile beyond the wedge m x cells)``.
+    """
+    nrow, ncol = r1 - r0, c1 - c0 + 1
+    zp = np.empty(ncol)
+    sink = np.empty((nrow, ncol))
+    vol_rows = np.empty(nrow)
+    depth, touching = cut_under_plate(
+        intact, loose, peak, ref, contact, touched, graded, graded_h, pre_pass, xc,
+        wr0, wr1, wc0, wc1, r0, r1, c0, c1,
+        x, x_end, z, tan_theta, has_last, dz_last, dtan_last, conf_k,
+        zp, sink, vol_rows,
+    )
+    if np.any(vol_rows != 0.0):
+        deposit_rows(intact, loose, r0, r1, c0, c1, wc1, zp, vol_rows, cell_m, tan_repose, ahead_cells)
+    intact_w, loose_w = intact[wr0:wr1, wc0:wc1], loose[wr0:wr1, wc0:wc1]
+    for k in range(orders.shape[0]):
+        sweep_window(
+            intact_w, loose_w, scratch, orders[k], cell_m, tan_repose, tol_m, r0 - wr0, r1 - wr0, c0 - wc0, c1 + 1 - wc0
+        )
+    rise = np.empty((nrow, wc1 - c0))
+    pile = pile_rise(intact, loose, pre_pass, r0, r1, c0, wc1, rise)
+    normal, n_cells = bekker_normal_load(
+        sink, cell_m, cos_theta, width_m, bekker_n, k_c, k_phi, cohesion_pa, unit_weight, n_c, n_gamma
+    )
+    over_wedge, beyond = split_pile(rise, max(1, int(math.ceil(depth * wedge_k / cell_m))))
+    return depth, touching, pile, normal, n_cells, over_wedge, beyond
