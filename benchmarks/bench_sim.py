@@ -10,9 +10,11 @@ step (one ``SandBox.step`` call) and per camera frame (capture + processing), th
 of the pass, and as the LAST line a JSON object with ``pass_realtime_factor`` = simulated seconds
 per wall-clock second of the pass (steps only; the end-of-pass relaxation is timed separately).
 
-It also prints the median time of the loose-flow sweep inside a step (one per sub-step, timed by
-wrapping ``relax_loose_sweep`` where the sandbox calls it) against the step budget of a 100x
-pass: at ``--rate-hz`` 50 a whole step must take at most 200 us.
+It also prints the median time of one loose-flow sweep of the tool window (the costliest part of a
+sub-step, which runs inside the sub-step's compiled call and so is timed apart: on the window of
+the pass's last step, repeated) against the step budget of a 100x pass: at ``--rate-hz`` 50 a
+whole step must take at most 200 us. Before the timed pass, one short pass on a copy of the box
+compiles (or loads from numba's cache) every kernel, and the time that took is printed too.
 """
 
 from __future__ import annotations
@@ -26,8 +28,8 @@ import numpy as np
 
 from skillgrade.perception.depth_to_heightmap import DepthToHeightMap
 from skillgrade.sim.camera import DepthCamera
-from skillgrade.sim import sandbox as sandbox_module
 from skillgrade.sim.materials import PRESETS
+from skillgrade.sim.relax import sweep_window
 from skillgrade.sim.sandbox import SandBox
 from skillgrade.world_model.generators import natural_cubic_spline
 from skillgrade.world_model.heightmap import GridSpec
@@ -58,22 +60,16 @@ def main() -> None:
         lo, hi = (mid, hi) if np.sqrt(np.mean((mid - d_in) ** 2)) < target else (lo, mid)
     level = lo
 
-    box = SandBox(PRESETS["S2"], grid, seed=0)
-    box.fill(np.full(grid.shape, level))
-    m0 = box.total_mass_kg()
     tool = ToolGeometry()
     dt = 1.0 / args.rate_hz
     v = args.speed_mm_s / 1000.0
     theta = math.radians(45.0)
-    sweep_us = []
-    sweep = sandbox_module.relax_loose_sweep
-
-    def timed_sweep(*a, **k):
-        t0 = time.perf_counter()
-        sweep(*a, **k)
-        sweep_us.append((time.perf_counter() - t0) * 1e6)
-
-    sandbox_module.relax_loose_sweep = timed_sweep
+    t0 = time.perf_counter()
+    warm_up(grid, level, tool, dt, theta)
+    warm_s = time.perf_counter() - t0
+    box = SandBox(PRESETS["S2"], grid, seed=0)
+    box.fill(np.full(grid.shape, level))
+    m0 = box.total_mass_kg()
     box.begin_pass(0)
     step_us, forces, xs, piles = [], [], [], []
     x = float(xk[0])
@@ -88,7 +84,7 @@ def main() -> None:
         piles.append(box.last_breakdown.pile_mass_kg)
         x += v * dt
     wall = time.perf_counter() - t_pass
-    sandbox_module.relax_loose_sweep = sweep
+    sweep_us = window_sweep_us(box, ToolPose(x - v * dt, 0.33, z, theta), tool)
     sim = len(step_us) * dt
     t0 = time.perf_counter()
     box.end_pass()
@@ -115,7 +111,8 @@ def main() -> None:
           f"initial level {level * 100:.2f} cm ({args.initial_rms_cm} cm RMS above desired)")
     print(f"median physics step: {np.median(step_us):.0f} us ({len(step_us)} steps)")
     budget_us = 1e6 / (100 * args.rate_hz)
-    print(f"median loose-flow sweep in a step: {np.median(sweep_us):.0f} us ({len(sweep_us)} sweeps); "
+    print(f"kernels compiled or loaded from the cache, with a short pass: {warm_s:.2f} s")
+    print(f"median loose-flow sweep of the tool window: {np.median(sweep_us):.0f} us ({len(sweep_us)} sweeps); "
           f"a 100x pass allows {budget_us:.0f} us for the whole step")
     print(f"median camera frame: capture {np.median(cap_us):.0f} us + processing {np.median(proc_us):.0f} us")
     print(f"end_pass full relaxation: {end_pass_s:.2f} s; mass relative error {mass_err:.1e}")
@@ -128,6 +125,7 @@ def main() -> None:
         "speed_mm_s": args.speed_mm_s,
         "median_step_us": round(float(np.median(step_us)), 1),
         "median_sweep_us": round(float(np.median(sweep_us)), 1),
+        "kernel_warm_up_s": round(warm_s, 3),
         "step_budget_100x_us": round(budget_us, 1),
         "median_camera_capture_us": round(float(np.median(cap_us)), 1),
         "median_camera_processing_us": round(float(np.median(proc_us)), 1),
@@ -137,6 +135,38 @@ def main() -> None:
         "force_max_n": round(float(fm.max()), 1),
         "mass_relative_error": mass_err,
     }))
+
+
+def warm_up(grid: GridSpec, level: float, tool: ToolGeometry, dt: float, theta: float) -> None:
+    """A few steps, a failure check and a relaxation on a throw-away box: every kernel of the pass
+    compiled (cold numba cache) or loaded (warm) before anything is timed."""
+    box = SandBox(PRESETS["S2"], grid, seed=1)
+    box.fill(np.full(grid.shape, level))
+    box.begin_pass(0)
+    for k in range(12):
+        box.step(ToolPose(0.2 + 0.0006 * k, 0.33, level - 0.01, theta), tool, dt)
+    box.end_pass()
+
+
+def window_sweep_us(box: SandBox, pose: ToolPose, tool: ToolGeometry, repeats: int = 200) -> list[float]:
+    """Wall time (us) of one loose-flow sweep of the tool window at ``pose``, footprint held, on a
+    copy of the box's layers as the pass left them (the sandbox runs it inside its sub-step call)."""
+    rows, cols = box._window(pose, tool)
+    intact, loose = box.intact_m[rows, cols].copy(), box.loose_m[rows, cols].copy()
+    scratch = np.empty_like(intact)
+    held_rows = box.grid.rows_in_band(pose.y_m, tool.width_m)
+    c_lo = int((pose.x_m - box.grid.origin_x_m) // box.grid.cell_m) - cols.start
+    c_hi = int((pose.x_m + tool.length_m * math.cos(pose.theta_rad) - box.grid.origin_x_m) // box.grid.cell_m) - cols.start
+    order = np.random.default_rng(0).permutation(8)
+    times = []
+    start = loose.copy()
+    for _ in range(repeats):
+        loose[...] = start  # the same sweep every time, not one of a converging series
+        t0 = time.perf_counter()
+        sweep_window(intact, loose, scratch, order, box.grid.cell_m, box._tan_repose, box.tol_m,
+                     held_rows.start - rows.start, held_rows.stop - rows.start, c_lo, c_hi + 1)
+        times.append((time.perf_counter() - t0) * 1e6)
+    return times
 
 
 if __name__ == "__main__":

@@ -215,6 +215,8 @@ class SandBox:
 
     def lift_tool(self) -> None:
         """The tool leaves the material: the pile stays where it is, the next step starts afresh."""
+        if self._pose is None and self._sub_pose is None:
+            return  # already lifted, the books already clear (the simulator asks every cycle in free air)
         self._pose = None
         self._sub_pose = None
         self._contact[:] = False
