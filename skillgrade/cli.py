@@ -12,7 +12,7 @@
   iteration, and write the run folder; exit 0 when the loop ended by its own rules, 1 on an
   error, 130 when interrupted;
 - ``skillgrade report DIR``: redraw the plots of a run folder;
-- ``skillgrade experiments SUITE --out DIR [--jobs N] [--seeds K]``: run an experiment suite (e.g.
+- ``skillgrade experiments SUITE --out DIR [--jobs N] [--seeds K] [--run-plots]``: run an experiment suite (e.g.
   ``paper``: ``tasks/paper/suite.json``) in parallel and write its tables, figures and report.
 """
 
@@ -81,6 +81,8 @@ def _parser() -> argparse.ArgumentParser:
     experiments.add_argument("--out", type=Path, required=True, help="report folder")
     experiments.add_argument("--jobs", type=int, default=2, help="parallel processes (default 2)")
     experiments.add_argument("--seeds", type=int, default=1, help="seeds per task (default 1)")
+    experiments.add_argument("--run-plots", action="store_true",
+                             help="every run folder draws its own plots too (skillgrade report DIR does it later)")
     experiments.set_defaults(command=_experiments)
     return parser
 
@@ -212,7 +214,7 @@ def _experiments(args: argparse.Namespace) -> int:
         print("--jobs and --seeds must be at least 1", file=sys.stderr)
         return EXIT_INVALID
     try:
-        report = run_suite(args.suite, args.out, jobs=args.jobs, seeds=args.seeds)
+        report = run_suite(args.suite, args.out, jobs=args.jobs, seeds=args.seeds, run_plots=args.run_plots)
     except FileNotFoundError as error:
         print(error, file=sys.stderr)
         return EXIT_INVALID

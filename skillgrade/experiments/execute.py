@@ -1,7 +1,8 @@
 """Running a suite's tasks in parallel processes, each seed a run of its own.
 
 Every (task, seed) pair runs in a worker process on the embedded simulator and writes its own run
-folder under ``OUT/runs/<task>/seed_<seed>``; the parent prints a progress bar on stderr. A run that
+folder under ``OUT/runs/<task>/seed_<seed>`` (summary, profiles and telemetry; its plots only when
+asked, ``--run-plots``); the parent prints a progress bar on stderr. A run that
 fails still returns its summary (with ``stop_reason: error``): one bad cell never loses the others.
 """
 
@@ -24,27 +25,38 @@ class Job:
     task_path: Path
     seed: int
     out: Path
+    plots: bool = False  # the run folder's own plots (``skillgrade report DIR`` draws them later)
 
 
-def jobs_for(suite: Suite, task_dir: Path, out: Path, seeds: int) -> list[Job]:
-    """A job per task of ``suite`` and seed offset 0..seeds-1 (added to the task's own seed)."""
+def jobs_for(suite: Suite, task_dir: Path, out: Path, seeds: int, plots: bool = False) -> list[Job]:
+    """A job per task of ``suite`` and seed offset 0..seeds-1 (added to the task's own seed); with
+    ``plots`` each run also draws its own plots (a few seconds of matplotlib per run: a sweep
+    does without them, and ``skillgrade report`` draws any run folder's afterwards)."""
     from skillgrade.task import load_task
 
     jobs = []
     for name in suite.task_names():
         path = task_dir / f"{name}.yaml"
         base = load_task(path).seed
-        jobs += [Job(path, base + k, out / "runs" / name / f"seed_{base + k}") for k in range(seeds)]
+        jobs += [Job(path, base + k, out / "runs" / name / f"seed_{base + k}", plots) for k in range(seeds)]
     return jobs
+
+
+def task_of(job: Job):
+    """The job's task: its file's, with the job's seed, and plots only if the job asks for them."""
+    from skillgrade.task import load_task
+
+    task = load_task(job.task_path)
+    output = task.output.model_copy(update={"plots": task.output.plots and job.plots})
+    return task.model_copy(update={"seed": job.seed, "output": output})
 
 
 def run_job(job: Job) -> dict[str, Any]:
     """Run one job to its end (in a worker process); its summary."""
     from skillgrade.run.runner import Runner
     from skillgrade.simulation import Simulation
-    from skillgrade.task import load_task
 
-    task = load_task(job.task_path).model_copy(update={"seed": job.seed})
+    task = task_of(job)
     simulation = Simulation(task)
     runner = Runner(task, job.task_path.read_text(encoding="utf-8"), simulation.backend(), job.out,
                     echo=lambda line: None, truth=simulation)

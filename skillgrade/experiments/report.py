@@ -26,11 +26,12 @@ TITLES = {
 }
 
 
-def run_suite(name: str, out: Path, jobs: int = 2, seeds: int = 1) -> Path:
-    """Run suite ``name`` and write its report into ``out``; the report's path."""
+def run_suite(name: str, out: Path, jobs: int = 2, seeds: int = 1, run_plots: bool = False) -> Path:
+    """Run suite ``name`` and write its report into ``out``; the report's path. ``run_plots``: every
+    run folder draws its own plots too."""
     started = time.perf_counter()
     suite, task_dir = load_suite(name)
-    summaries = run_all(jobs_for(suite, task_dir, out, seeds), jobs)
+    summaries = run_all(jobs_for(suite, task_dir, out, seeds, run_plots), jobs)
     wall_s = time.perf_counter() - started
     return write_report(out, suite, summaries, wall_s, jobs, seeds)
 
