@@ -24,6 +24,7 @@ import numpy as np
 import py_trees
 
 from skillgrade.behaviours import keys
+from skillgrade.behaviours.lookup import height_at
 from skillgrade.skills.grading.params import AngleParams
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess
@@ -68,7 +69,7 @@ class AngleRule(py_trees.behaviour.Behaviour):
     def update(self) -> py_trees.common.Status:
         state = self.board.get(keys.TOOL_STATE)
         x = state.pose.x_m
-        excess = self.board.get(wm.MEASURED_PROFILE).height_at(x) - self.board.get(wm.DESIRED_PROFILE).height_at(x)
+        excess = height_at(self.board.get(wm.MEASURED_PROFILE), x) - height_at(self.board.get(wm.DESIRED_PROFILE), x)
         if self.params.mode == "fixed":
             theta_min, theta_max = 0.0, np.pi / 2
         else:

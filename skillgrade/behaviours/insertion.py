@@ -21,6 +21,7 @@ from __future__ import annotations
 import py_trees
 
 from skillgrade.behaviours import keys
+from skillgrade.behaviours.lookup import height_at
 from skillgrade.skills.grading.params import InsertionParams
 from skillgrade.world_model.blackboard import BoardAccess
 
@@ -82,11 +83,11 @@ class InsertionRule(py_trees.behaviour.Behaviour):
         pose = self.board.get(keys.TOOL_STATE).pose
         target = self.board.get(keys.PASS_PLAN).target
         x = pose.x_m
-        z_des = target.height_at(x)
+        z_des = height_at(target, x)
         force = self.board.get(keys.FORCE).magnitude_n
         rate = 0.0
         if self.params.feedforward:
-            slope = (target.height_at(x + SLOPE_STEP_M) - target.height_at(x - SLOPE_STEP_M)) / (2 * SLOPE_STEP_M)
+            slope = (height_at(target, x + SLOPE_STEP_M) - height_at(target, x - SLOPE_STEP_M)) / (2 * SLOPE_STEP_M)
             rate = self.board.get(keys.PROGRESS_SPEED) * slope
         self.board.set(keys.INSERTION, insertion_command(pose.z_m, z_des, force, self.params, rate))
         return py_trees.common.Status.SUCCESS

@@ -17,6 +17,7 @@ import numpy as np
 import py_trees
 
 from skillgrade.behaviours import keys
+from skillgrade.behaviours.lookup import height_at
 from skillgrade.skills.grading.params import SpeedParams
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess
@@ -63,7 +64,7 @@ class SpeedRule(py_trees.behaviour.Behaviour):
 
     def update(self) -> py_trees.common.Status:
         x = self.board.get(keys.TOOL_STATE).pose.x_m
-        error = self.board.get(wm.MEASURED_PROFILE).height_at(x) - self.board.get(wm.DESIRED_PROFILE).height_at(x)
+        error = height_at(self.board.get(wm.MEASURED_PROFILE), x) - height_at(self.board.get(wm.DESIRED_PROFILE), x)
         speed = scheduled_speed(error, self.params)
         if self.params.max_climb_rate is not None:
             speed = climb_limited_speed(speed, self.board.get(wm.DESIRED_PROFILE), x, self.params)

@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from skillgrade.robot.ik import DlsIk
@@ -61,56 +62,80 @@ def theta_min(
     theta < phi_p and L cos(theta) >= u_p, so it demands theta >= min(phi_p, acos(u_p / L)).
     Along a straight profile segment phi and acos(u / L) are monotonic, so the largest demand is at
     a vertex or where the segment crosses the circle of radius L (where both terms are equal).
+
+    Run every control cycle: a compiled kernel finds the vertices and the crossings; the vertices'
+    demand stays with numpy's arctan2 and arccos, whose vectorised (SVML) results differ from the
+    C library's in the last bit, so that the bound is the same to the bit as before (issue 12).
     """
-    z0 = desired.height_at(x_m) if z_m is None else z_m
     length = tool.length_m
-    xs, zs = desired.x_m, desired.z_m
+    u, h, crossing = _demand_points(
+        desired.x_m, desired.z_m, x_m, 0.0 if z_m is None else z_m, z_m is None, clearance_m, length
+    )
+    best = float(np.max(np.minimum(np.arctan2(h, u), np.arccos(u / length)))) if u.size else 0.0
+    return float(min(max(best, crossing, 0.0), math.pi / 2))
+
+
+@numba.njit(cache=True)
+def _demand_points(
+    xs: np.ndarray, zs: np.ndarray, x_m: float, z_m: float, on_target: bool, clearance_m: float, length: float
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """For :func:`theta_min` with p_control at (``x_m``, ``z_m``) (m; at the desired height if
+    ``on_target``):
+    the vertices ahead that demand an angle, as (u, h) relative to p_control (m; each demands
+    min(phi, acos(u / L))), and the largest polar angle of the crossings of the profile with the
+    circle of radius ``length`` (rad; -inf if none)."""
+    z_desired = np.interp(x_m, xs, zs)
+    z0 = z_desired if on_target else z_m
     # the vertices ahead within reach, and the first one beyond (for the last segment)
-    first = int(np.searchsorted(xs, x_m + _ON_P_CONTROL_M, side="right"))
-    stop = min(int(np.searchsorted(xs, x_m + length, side="right")) + 1, xs.size)
-    u = xs[first:stop] - x_m
-    h = zs[first:stop] + (clearance_m - z0)
-    best = _angle_demand(u, h, length)
-    # crossings of the segments with the circle |p| = L: there the demand is the polar angle
-    u = np.concatenate(([0.0], u))
-    h = np.concatenate(([desired.height_at(x_m) + clearance_m - z0], h))
-    outside = u * u + h * h > length * length
-    for i in np.flatnonzero(outside[1:] != outside[:-1]):
-        point = _circle_crossing(u[i], h[i], u[i + 1], h[i + 1], length)
-        if point is not None and point[1] > 0 and point[0] > _ON_P_CONTROL_M:
-            best = max(best, math.atan2(point[1], point[0]))
-    return float(min(max(best, 0.0), math.pi / 2))
+    first = np.searchsorted(xs, x_m + _ON_P_CONTROL_M, side="right")
+    stop = min(np.searchsorted(xs, x_m + length, side="right") + 1, xs.size)
+    lift = clearance_m - z0
+    n = max(stop - first, 0)
+    u = np.empty(n)
+    h = np.empty(n)
+    relevant = 0
+    crossing = -math.inf
+    # the segments from p_control's own point through the vertices: where one crosses the circle
+    # |p| = L, the demand there is the polar angle
+    ua, ha = 0.0, z_desired + clearance_m - z0
+    outside_a = ua * ua + ha * ha > length * length
+    for k in range(n):
+        ub = xs[first + k] - x_m
+        hb = zs[first + k] + lift
+        if ub > _ON_P_CONTROL_M and ub <= length and hb > 0:
+            u[relevant] = ub
+            h[relevant] = hb
+            relevant += 1
+        outside_b = ub * ub + hb * hb > length * length
+        if outside_b != outside_a:
+            found, pu, ph = _circle_crossing(ua, ha, ub, hb, length)
+            if found and ph > 0 and pu > _ON_P_CONTROL_M:
+                crossing = max(crossing, math.atan2(ph, pu))
+        ua, ha, outside_a = ub, hb, outside_b
+    return u[:relevant], h[:relevant], crossing
 
 
-def _circle_crossing(ua: float, ha: float, ub: float, hb: float, radius: float) -> tuple[float, float] | None:
-    """The point where segment a-b crosses the circle of ``radius`` around the origin, if it does."""
+@numba.njit(cache=True)
+def _circle_crossing(ua: float, ha: float, ub: float, hb: float, radius: float) -> tuple[bool, float, float]:
+    """Whether segment a-b crosses the circle of ``radius`` around the origin, and where."""
     du, dh = ub - ua, hb - ha
     qa = du * du + dh * dh
     if qa == 0.0:
-        return None
+        return False, 0.0, 0.0
     qb = 2.0 * (ua * du + ha * dh)
     qc = ua * ua + ha * ha - radius * radius
     disc = qb * qb - 4.0 * qa * qc
     if disc < 0.0:
-        return None
+        return False, 0.0, 0.0
     for t in ((-qb - math.sqrt(disc)) / (2 * qa), (-qb + math.sqrt(disc)) / (2 * qa)):
         if 0.0 <= t <= 1.0:
-            return ua + t * du, ha + t * dh
-    return None
+            return True, ua + t * du, ha + t * dh
+    return False, 0.0, 0.0
 
 
 #: A profile vertex closer than this (m) ahead of p_control is p_control's own point: its polar
 #: angle is round-off.
 _ON_P_CONTROL_M = 1e-9
-
-
-def _angle_demand(u: np.ndarray, h: np.ndarray, length: float) -> float:
-    """max over points (u, h) (m, relative to p_control) of min(phi, acos(u / L)); 0 if none."""
-    relevant = (u > _ON_P_CONTROL_M) & (u <= length) & (h > 0)
-    if not relevant.any():
-        return 0.0
-    u, h = u[relevant], h[relevant]
-    return float(np.max(np.minimum(np.arctan2(h, u), np.arccos(np.minimum(u / length, 1.0)))))
 
 
 class LinkClearance:

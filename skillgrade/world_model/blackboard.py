@@ -166,6 +166,12 @@ class BoardAccess:
     Build it in the behaviour's constructor with the keys the behaviour reads and writes; ``get``
     and ``set`` then take :class:`Key` objects, check the value's type on write, and py_trees
     refuses any key that was not declared.
+
+    The control cycle reads and writes about twenty keys per tick, and a py_trees client costs
+    2-3 us per access (issue 12): while no activity stream records the accesses, a declared key
+    goes straight to py_trees' storage under the name the client registered it as; anything else
+    (an undeclared key, a missing value, an activity stream) takes the client's own path, with its
+    checks, errors and records.
     """
 
     def __init__(self, owner: str, read: tuple[Key, ...] = (), write: tuple[Key, ...] = ()) -> None:
@@ -174,23 +180,48 @@ class BoardAccess:
             self._client.register_key(key.path, access=py_trees.common.Access.READ)
         for key in write:
             self._client.register_key(key.path, access=py_trees.common.Access.WRITE)
+        remappings = self._client.remappings
+        self._readable = {key.path: remappings[key.path] for key in (*read, *write)}
+        self._writable = {key.path: remappings[key.path] for key in write}
 
     def get(self, key: Key[T]) -> T:
         """The stored value; raises KeyError if it was never set."""
+        name = self._readable.get(key.path)
+        if name is not None and _Blackboard.activity_stream is None:
+            value = _Blackboard.storage.get(name, _MISSING)
+            if value is not _MISSING:
+                return value
         return self._client.get(key.path)
 
     def get_or(self, key: Key[T], default: T) -> T:
         """The stored value, or ``default`` if it was never set."""
+        name = self._readable.get(key.path)
+        if name is not None and _Blackboard.activity_stream is None:
+            value = _Blackboard.storage.get(name, _MISSING)
+            return default if value is _MISSING else value
         return self._client.get(key.path) if self._client.exists(key.path) else default
 
     def exists(self, key: Key) -> bool:
+        name = self._readable.get(key.path)
+        if name is not None and _Blackboard.activity_stream is None:
+            return name in _Blackboard.storage
         return self._client.exists(key.path)
 
     def set(self, key: Key[T], value: T) -> None:
         """Store ``value``; raises TypeError if it is not a ``key.type``."""
         if not isinstance(value, key.type):
             raise TypeError(f"{key.path} takes {key.type.__name__}, got {type(value).__name__}")
-        self._client.set(key.path, value)
+        name = self._writable.get(key.path)
+        if name is not None and _Blackboard.activity_stream is None:
+            _Blackboard.storage[name] = value
+        else:
+            self._client.set(key.path, value)
+
+
+_Blackboard = py_trees.blackboard.Blackboard
+
+#: Marks a key absent from the storage (None is a value a key may hold).
+_MISSING = object()
 
 
 def reset() -> None:

@@ -170,3 +170,20 @@ def test_theta_min_is_the_smallest_clear_angle():
         assert np.any(pz < desired.height_at(px) - 1e-7)
         checked += 1
     assert checked > 10
+
+
+def test_theta_min_equals_the_numpy_reference_to_the_bit():
+    """The compiled theta_min against the numpy one it replaced, on random hilly profiles, at
+    random tool positions and heights (on, under and over the profile) and clearances."""
+    from tests.robot.theta_min_reference import theta_min_reference
+
+    rng = np.random.default_rng(12)
+    for trial in range(40):
+        knots = 0.1 + 0.05 * rng.standard_normal(rng.integers(3, 20))
+        desired = Profile(X, np.interp(X, np.linspace(0, 0.85, knots.size), knots))
+        tool = ToolGeometry(length_m=float(rng.choice([0.05, 0.10, 0.2])))
+        for x in np.concatenate((rng.uniform(-0.05, 0.9, 40), X[rng.integers(0, X.size, 10)])):
+            z = None if rng.random() < 0.3 else float(desired.height_at(x) + rng.normal(0, 0.01))
+            clearance = 0.0 if rng.random() < 0.5 else float(rng.uniform(0, 0.005))
+            expected = theta_min_reference(desired, float(x), tool, z_m=z, clearance_m=clearance)
+            assert theta_min(desired, float(x), tool, z_m=z, clearance_m=clearance) == expected
