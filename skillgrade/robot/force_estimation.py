@@ -22,9 +22,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import pinocchio as pin
 
+from skillgrade.robot.linalg import solve
 from skillgrade.robot.models import ArmModel
 
 
@@ -50,11 +52,23 @@ class EstimatedWrench:
 
 
 class WrenchEstimator:
-    """Recovers the tool wrench from joint torques with the arm's model (own pinocchio data)."""
+    """Recovers the tool wrench from joint torques with the arm's model (own pinocchio data).
+
+    Both directions need the same two terms at ``q``, the Jacobian and the gravity torques
+    (:meth:`terms`); a caller that maps a force to torques and estimates it back at the same ``q``,
+    as the simulated arm does every control cycle, computes them once and passes them on.
+    """
 
     def __init__(self, arm: ArmModel) -> None:
         self.arm = arm
         self._data = arm.model.createData()
+
+    def terms(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The tool frame's Jacobian (6 x nv, box-frame axes at ``p_control``) and the gravity
+        torques of arm and tool (N m) at ``q``."""
+        model, data = self.arm.model, self._data
+        jac = pin.computeFrameJacobian(model, data, q, self.arm.tool_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        return jac, pin.computeGeneralizedGravity(model, data, q)
 
     def joint_torques(
         self, q: np.ndarray, force_n: np.ndarray, moment_nm: np.ndarray | None = None
@@ -63,24 +77,29 @@ class WrenchEstimator:
 
         ``force_n`` (N) and ``moment_nm`` (N m) are in box-frame axes and act on the tool.
         """
-        model, data = self.arm.model, self._data
+        return self.joint_torques_with(self.terms(q), force_n, moment_nm)
+
+    def joint_torques_with(
+        self, terms: tuple[np.ndarray, np.ndarray], force_n: np.ndarray, moment_nm: np.ndarray | None = None
+    ) -> np.ndarray:
+        """:meth:`joint_torques` with the :meth:`terms` of its configuration."""
+        jac, gravity = terms
         wrench = np.zeros(6)
         wrench[:3] = force_n
         if moment_nm is not None:
             wrench[3:] = moment_nm
-        jac = pin.computeFrameJacobian(
-            model, data, q, self.arm.tool_frame_id, pin.LOCAL_WORLD_ALIGNED
-        )
-        return pin.computeGeneralizedGravity(model, data, q) - jac.T @ wrench
+        return gravity - jac.T @ wrench
 
     def estimate(self, q: np.ndarray, tau_nm: np.ndarray, time_s: float = 0.0) -> EstimatedWrench:
         """The wrench on the tool (box-frame axes) explaining torques ``tau_nm`` (N m) at ``q``."""
-        model, data = self.arm.model, self._data
-        jac = pin.computeFrameJacobian(
-            model, data, q, self.arm.tool_frame_id, pin.LOCAL_WORLD_ALIGNED
-        )
-        residual = pin.computeGeneralizedGravity(model, data, q) - tau_nm
-        wrench = np.linalg.solve(jac @ jac.T, jac @ residual)
+        return self.estimate_with(self.terms(q), tau_nm, time_s)
+
+    def estimate_with(
+        self, terms: tuple[np.ndarray, np.ndarray], tau_nm: np.ndarray, time_s: float = 0.0
+    ) -> EstimatedWrench:
+        """:meth:`estimate` with the :meth:`terms` of its configuration."""
+        jac, gravity = terms
+        wrench = solve(jac @ jac.T, jac @ (gravity - tau_nm))
         return EstimatedWrench(wrench[:3], wrench[3:], time_s)
 
 
@@ -133,7 +152,23 @@ class TorqueSensorModel:
     def error(self, dt_s: float) -> np.ndarray:
         """Advance the bias by ``dt_s`` (s) and return this reading's torque error (N m)."""
         decay = math.exp(-dt_s / self.spec.bias_time_constant_s)
-        drive = self._bias_std * math.sqrt(1.0 - decay * decay)
         n = self._rng.standard_normal((2, self._noise.size))
-        self.bias_nm = decay * self.bias_nm + drive * n[0]
-        return self.bias_nm + self._noise * n[1]
+        self.bias_nm, error = _sensor_error(
+            self.bias_nm, self._bias_std, self._noise, n, decay, math.sqrt(1.0 - decay * decay)
+        )
+        return error
+
+
+@numba.njit(cache=True)
+def _sensor_error(
+    bias: np.ndarray, bias_std: np.ndarray, noise_std: np.ndarray, n: np.ndarray, decay: float, root: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The Ornstein-Uhlenbeck bias one step on and the reading's error (N m), from the standard
+    normal draws ``n`` (bias drive, white noise): numpy's element-wise operations of the model,
+    compiled (a control cycle's worth of them costs numpy ~5 us in calls, issue 12)."""
+    new_bias = np.empty_like(bias)
+    error = np.empty_like(bias)
+    for j in range(bias.size):
+        new_bias[j] = decay * bias[j] + (bias_std[j] * root) * n[0, j]
+        error[j] = new_bias[j] + noise_std[j] * n[1, j]
+    return new_bias, error

@@ -24,8 +24,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from skillgrade.robot.linalg import solve
 from skillgrade.robot.models import ArmModel
 from skillgrade.robot.tool_frame import tool_pose_to_se3
+from skillgrade.robot.velocity_limits import clip_to_position_limits, scale_to_speed_limits
 from skillgrade.world_model.tool import ToolPose
 
 
@@ -82,6 +84,7 @@ class DlsIk:
         self._hi = lim.upper_rad[self._bounded] - limit_margin_rad
         self._vmax = lim.velocity_rad_s
         self._eye6 = np.eye(6) * damping**2
+        self._rhs = np.empty((6, 2))  # the task and the posture right-hand sides, reused per step
 
     def pose_error(self, q: np.ndarray, target: pin.SE3) -> np.ndarray:
         """6-D error ``log6(M(q)^-1 target)`` in the tool frame (m, rad); updates ``arm.data``."""
@@ -147,28 +150,22 @@ class DlsIk:
         jac = pin.Jlog6(m_err) @ jac_tool
         jjt = jac @ jac.T + self._eye6
         if posture_rate <= 0:
-            return jac.T @ np.linalg.solve(jjt, rate * err)
+            return jac.T @ solve(jjt, rate * err)
         posture = posture_rate * pin.difference(model, q, self.home_q)
         # one solve for both the task and the null-space projection of the posture
-        rhs = np.column_stack((rate * err, jac @ posture))
-        sol = jac.T @ np.linalg.solve(jjt, rhs)
+        rhs = self._rhs
+        rhs[:, 0] = rate * err
+        rhs[:, 1] = jac @ posture
+        sol = jac.T @ solve(jjt, rhs)
         dq = sol[:, 0] + posture - sol[:, 1]
         return dq
 
     def _limit_position(self, q: np.ndarray, dq: np.ndarray, dt_s: float) -> np.ndarray:
-        if self._bounded.size:
-            a = q[self._bounded_q]
-            lo = np.minimum((self._lo - a) / dt_s, 0.0)
-            hi = np.maximum((self._hi - a) / dt_s, 0.0)
-            dq[self._bounded] = np.clip(dq[self._bounded], lo, hi)
+        clip_to_position_limits(dq, q, self._bounded, self._bounded_q, self._lo, self._hi, dt_s)
         return dq
 
     def _limit(self, q: np.ndarray, dq: np.ndarray, dt_s: float) -> np.ndarray:
-        dq = self._limit_position(q, dq, dt_s)
-        scale = np.max(np.abs(dq) / self._vmax)
-        if scale > 1.0:
-            dq = dq / scale
-        return dq
+        return scale_to_speed_limits(self._limit_position(q, dq, dt_s), self._vmax)
 
 
 def _as_se3(target: ToolPose | pin.SE3) -> pin.SE3:

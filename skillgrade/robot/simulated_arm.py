@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import pinocchio as pin
 
@@ -35,6 +36,7 @@ from skillgrade.robot.force_estimation import (
 )
 from skillgrade.robot.interface import ContactModel, JointState, no_contact
 from skillgrade.robot.models import ArmModel
+from skillgrade.robot.velocity_limits import clip_scalar, clip_to_position_limits, clip_to_speed_limits
 from skillgrade.world_model.tool import ToolPose
 
 
@@ -96,7 +98,8 @@ class SimulatedArm:
         self._bounded_q = np.array([arm.model.joints[1 + int(i)].idx_q for i in self._bounded], int)
         self._lo, self._hi = lim.lower_rad[self._bounded], lim.upper_rad[self._bounded]
         self.true_force_n = np.zeros(3)
-        self._tau_required = self._estimator.joint_torques(self._q, self.true_force_n)
+        self._terms = self._estimator.terms(self._q)  # at the current q: for torques and estimate
+        self._tau_required = self._estimator.joint_torques_with(self._terms, self.true_force_n)
         self._tau_measured = self._measure(self._tau_required)
         self._episodes: dict[int, TorqueLimitEvent] = {}
         self.limit_events: list[TorqueLimitEvent] = []
@@ -122,7 +125,7 @@ class SimulatedArm:
 
     def read_wrench(self) -> EstimatedWrench:
         """The wrench estimated from the measured torques (box-frame axes at p_control, N, N m)."""
-        return self._estimator.estimate(self._q, self._tau_measured, self._time_s)
+        return self._estimator.estimate_with(self._terms, self._tau_measured, self._time_s)
 
     def stop(self) -> None:
         """Command zero velocity for one period (the arm holds its pose)."""
@@ -137,19 +140,15 @@ class SimulatedArm:
         self._time_s += self.dt_s
         force = self.contact(self.arm.tool_pose(self._q), self.dt_s)
         self.true_force_n = np.asarray(force, dtype=float)
-        self._tau_required = self._estimator.joint_torques(self._q, self.true_force_n)
+        self._terms = self._estimator.terms(self._q)
+        self._tau_required = self._estimator.joint_torques_with(self._terms, self.true_force_n)
         self._tau_measured = self._measure(self._tau_required)
 
     def _clip(self, v: np.ndarray) -> np.ndarray:
-        clipped = np.clip(v, -self._vmax, self._vmax)
-        if self._bounded.size:
-            a = self._q[self._bounded_q]
-            lo = np.minimum((self._lo - a) / self.dt_s, 0.0)
-            hi = np.maximum((self._hi - a) / self.dt_s, 0.0)
-            clipped[self._bounded] = np.clip(clipped[self._bounded], lo, hi)
-        if not np.array_equal(clipped, v):
+        """``v`` clipped in place; counts the commands it changes."""
+        if _clip_command(v, self._q, self._vmax, self._bounded, self._bounded_q, self._lo, self._hi, self.dt_s):
             self.clipped_commands += 1
-        return clipped
+        return v
 
     def _stall(self, v: np.ndarray) -> np.ndarray:
         """Block what saturated motors cannot do: a joint at its torque limit cannot move in the
@@ -157,9 +156,9 @@ class SimulatedArm:
         it can still yield. The other joints follow the command, so the tool deflects and falls
         short of its commanded pose instead of pushing on."""
         tau = self._tau_required
+        if not _stall_saturated(v, tau, self._tau_max) and not self._episodes:
+            return v
         over = np.abs(tau) > self._tau_max
-        if over.any():
-            v = np.where(over & (v * tau > 0), 0.0, v)
         for j in np.flatnonzero(over):
             j = int(j)
             episode = self._episodes.get(j)
@@ -174,6 +173,47 @@ class SimulatedArm:
         return v
 
     def _measure(self, tau_required: np.ndarray) -> np.ndarray:
-        # a saturated motor transmits its limit torque, not the torque the load would need
-        transmitted = np.clip(tau_required, -self._tau_max, self._tau_max)
-        return transmitted + self._sensor.error(self.dt_s)
+        return _measured_torques(tau_required, self._tau_max, self._sensor.error(self.dt_s))
+
+
+# The per-period arithmetic of the arm, compiled: numpy's element-wise operations in the same order
+# (the same results to the bit) without ~15 us of numpy calls on seven joints (issue 12).
+
+
+@numba.njit(cache=True)
+def _clip_command(
+    v: np.ndarray, q: np.ndarray, vmax: np.ndarray, bounded: np.ndarray, bounded_q: np.ndarray,
+    lower: np.ndarray, upper: np.ndarray, dt_s: float,
+) -> bool:
+    """Clip ``v`` (rad/s) in place to the speed limits, then so that no bounded joint passes its
+    position limit within ``dt_s`` (s); whether anything changed (NaN counts as a change)."""
+    original = v.copy()
+    clip_to_speed_limits(v, vmax)
+    clip_to_position_limits(v, q, bounded, bounded_q, lower, upper, dt_s)
+    for j in range(v.size):
+        if v[j] != original[j]:
+            return True
+    return False
+
+
+@numba.njit(cache=True)
+def _stall_saturated(v: np.ndarray, tau: np.ndarray, tau_max: np.ndarray) -> bool:
+    """Zero, in place, the velocity of each joint over its torque limit that would move in the
+    direction of its torque; whether any joint is over its limit."""
+    over = False
+    for j in range(v.size):
+        if abs(tau[j]) > tau_max[j]:
+            over = True
+            if v[j] * tau[j] > 0:
+                v[j] = 0.0
+    return over
+
+
+@numba.njit(cache=True)
+def _measured_torques(tau_required: np.ndarray, tau_max: np.ndarray, error: np.ndarray) -> np.ndarray:
+    """What the sensors read (N m): a saturated motor transmits its limit torque, not the torque
+    the load would need, plus the sensor error."""
+    measured = np.empty_like(tau_required)
+    for j in range(tau_required.size):
+        measured[j] = clip_scalar(tau_required[j], -tau_max[j], tau_max[j]) + error[j]
+    return measured
