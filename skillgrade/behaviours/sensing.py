@@ -36,7 +36,7 @@ class ReadSensors(py_trees.behaviour.Behaviour):
     def update(self) -> py_trees.common.Status:
         joints = self.robot.read_joint_state()
         pose = self.arm.tool_pose(joints.q)
-        fx, fy, fz = (float(v) for v in self.robot.read_wrench().force_n)
+        fx, fy, fz = self.robot.read_wrench().force_n.tolist()
         offset = self.board.get_or(keys.FORCE_OFFSET, None)
         if offset is not None:
             fx, fy, fz = fx - offset.fx_n, fy - offset.fy_n, fz - offset.fz_n

@@ -23,6 +23,7 @@ reads it with :meth:`ThetaMaxTable.at` (a few us).
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -308,6 +309,9 @@ class ThetaMaxTable:
     def __init__(self, x_m: np.ndarray, theta_max_rad: np.ndarray) -> None:
         self.x_m = np.asarray(x_m, dtype=float)
         self.theta_max_rad = np.asarray(theta_max_rad, dtype=float)
+        # read every control cycle: as Python floats, bisect finds numpy's searchsorted index faster
+        self._x_list = self.x_m.tolist()
+        self._theta_list = self.theta_max_rad.tolist()
 
     @classmethod
     def build(
@@ -342,9 +346,10 @@ class ThetaMaxTable:
 
     def at(self, x_m: float) -> float:
         """theta_max (rad) at ``x_m`` (m): the smaller of the two neighbouring samples."""
-        i = int(np.searchsorted(self.x_m, x_m))
+        i = bisect.bisect_left(self._x_list, x_m)
+        theta = self._theta_list
         if i <= 0:
-            return float(self.theta_max_rad[0])
-        if i >= self.x_m.size:
-            return float(self.theta_max_rad[-1])
-        return float(min(self.theta_max_rad[i - 1], self.theta_max_rad[i]))
+            return theta[0]
+        if i >= len(theta):
+            return theta[-1]
+        return min(theta[i - 1], theta[i])

@@ -9,6 +9,8 @@ to the bit, and checks the result instead.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.linalg import LinAlgError, _umath_linalg
 
@@ -17,9 +19,10 @@ def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``np.linalg.solve(a, b)`` for a float64 ``a`` (n x n) and ``b`` (n, or n x k).
 
     A singular ``a`` raises :class:`numpy.linalg.LinAlgError` as ``np.linalg.solve`` does (after
-    numpy's warning of the invalid value LAPACK's failure leaves); so do NaN or infinite inputs.
+    numpy's warning of the invalid value): where LAPACK fails, numpy fills the solution with NaN,
+    so its first element tells (a NaN input that reaches it raises too).
     """
     x = _umath_linalg.solve1(a, b) if b.ndim == 1 else _umath_linalg.solve(a, b)
-    if not np.isfinite(x).all():
+    if math.isnan(x.item(0)):
         raise LinAlgError("Singular matrix")
     return x

@@ -95,7 +95,7 @@ class ToolMotionSmoother:
         self._otg = Ruckig(3, dt_s)
         self._inp = InputParameter(3)
         self._out = OutputParameter(3)
-        self._vmax = np.array(self.limits.velocity)
+        self._vmax_x, self._vmax_z = self.limits.velocity[0], self.limits.velocity[1]
         inp = self._inp
         inp.max_velocity = list(self.limits.velocity)
         inp.max_acceleration = list(self.limits.acceleration)
@@ -113,7 +113,8 @@ class ToolMotionSmoother:
         inp.current_position = [pose.x_m, pose.z_m, pose.theta_rad]
         inp.current_velocity = list(velocity)
         inp.current_acceleration = [0.0, 0.0, 0.0]
-        inp.target_position = [pose.x_m, pose.z_m, pose.theta_rad]
+        self._target_position = [pose.x_m, pose.z_m, pose.theta_rad]  # x and z: unused (velocity)
+        inp.target_position = self._target_position
         inp.target_velocity = [0.0, 0.0, 0.0]
         inp.target_acceleration = [0.0, 0.0, 0.0]
         self._state = ToolMotionState(pose, np.array(velocity, float), np.zeros(3))
@@ -128,14 +129,13 @@ class ToolMotionSmoother:
     ) -> ToolMotionState:
         """One cycle towards progress speed ``x_velocity_mps`` (m/s), vertical speed
         ``z_velocity_mps`` (m/s) and angle ``theta_rad`` (rad); the state one period later."""
-        vx, vz = self._vmax[0], self._vmax[1]
+        vx, vz = self._vmax_x, self._vmax_z
         inp = self._inp
         inp.target_velocity = [
             min(max(x_velocity_mps, -vx), vx), min(max(z_velocity_mps, -vz), vz), 0.0
         ]
-        target = list(inp.target_position)
-        target[2] = theta_rad
-        inp.target_position = target
+        self._target_position[2] = theta_rad
+        inp.target_position = self._target_position
         result = self._otg.update(inp, self._out)
         if result not in (Result.Working, Result.Finished):
             raise RuntimeError(f"Ruckig failed: {result}")

@@ -28,12 +28,12 @@ from skillgrade.world_model.tool import ToolGeometry, ToolPose
 def tool_rotation(theta_rad: float) -> np.ndarray:
     """Box-frame rotation ``R_box_T`` of the tool-control frame at grading angle ``theta_rad``."""
     c, s = math.cos(theta_rad), math.sin(theta_rad)
-    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+    return np.array((c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)).reshape(3, 3)  # flat: faster to build
 
 
 def tool_pose_to_se3(pose: ToolPose) -> pin.SE3:
     """The box-frame placement of the tool-control frame for ``pose``."""
-    return pin.SE3(tool_rotation(pose.theta_rad), np.array([pose.x_m, pose.y_m, pose.z_m]))
+    return pin.SE3(tool_rotation(pose.theta_rad), np.array((pose.x_m, pose.y_m, pose.z_m)))
 
 
 def se3_to_tool_pose(placement: pin.SE3) -> ToolPose:
@@ -41,9 +41,8 @@ def se3_to_tool_pose(placement: pin.SE3) -> ToolPose:
 
     Roll and yaw deviations, which the grading task holds at zero, are dropped.
     """
-    x_axis = placement.rotation[:, 0]
-    t = placement.translation
-    return ToolPose(float(t[0]), float(t[1]), float(t[2]), math.atan2(x_axis[2], x_axis[0]))
+    m = placement.homogeneous  # one copy out of pinocchio, read by item: the cheapest way here
+    return ToolPose(m.item(0, 3), m.item(1, 3), m.item(2, 3), math.atan2(m.item(2, 0), m.item(0, 0)))
 
 
 def flange_to_tool(tool: ToolGeometry) -> pin.SE3:

@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from skillgrade.behaviours import keys
+from skillgrade.behaviours.lookup import height_at
 from skillgrade.robot.angle_bounds import ThetaMaxTable, theta_min
 from skillgrade.robot.ik import DlsIk
 from skillgrade.robot.models import ArmModel
@@ -87,4 +88,4 @@ def anticipated_theta_min(desired: Profile, tool: ToolGeometry, x_m: float, z_m:
 def _theta_min_at(desired: Profile, tool: ToolGeometry, x_m: float, z_m: float) -> float:
     # A tool a hair below the desired height must not read as a steep theta_min: the plate's
     # reference is the higher of the two.
-    return theta_min(desired, x_m, tool, z_m=max(z_m, desired.height_at(x_m)))
+    return theta_min(desired, x_m, tool, z_m=max(z_m, height_at(desired, x_m)))
