@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import pinocchio as pin
 
@@ -100,8 +101,13 @@ class DlsIk:
         The result respects the joint velocity limits and does not carry a bounded joint past its
         position limit (minus the margin) within ``dt_s`` (s).
         """
-        dq = self._dls_step(q, _as_se3(target), self.gain / dt_s, self.posture_gain_per_s)
-        return self._limit(q, dq, dt_s)
+        goal, rate = _as_se3(target), self.gain / dt_s
+        if self.posture_gain_per_s <= 0:
+            return self._limit(q, self._dls_step(q, goal, rate), dt_s)
+        sol, posture = self._dls_solution(q, goal, rate, self.posture_gain_per_s)
+        return _tracking_velocity(
+            sol, posture, q, self._bounded, self._bounded_q, self._lo, self._hi, self._vmax, dt_s
+        )
 
     def solve(
         self,
@@ -126,7 +132,7 @@ class DlsIk:
             pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
             if pos_err <= tolerance_m and rot_err <= tolerance_rad:
                 return IkResult(q, True, pos_err, rot_err, it)
-            dq = self._dls_step(q, goal, 1.0, 0.0)
+            dq = self._dls_step(q, goal, 1.0)
             scale = np.max(np.abs(dq)) / max_step_rad
             if scale > 1.0:
                 dq /= scale
@@ -137,9 +143,8 @@ class DlsIk:
         ok = pos_err <= tolerance_m and rot_err <= tolerance_rad
         return IkResult(q, ok, pos_err, rot_err, max_iterations)
 
-    def _dls_step(
-        self, q: np.ndarray, goal: pin.SE3, rate: float, posture_rate: float
-    ) -> np.ndarray:
+    def _task_terms(self, q: np.ndarray, goal: pin.SE3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The pose error (tool frame), its Jacobian ``J`` and the damped ``J J^T`` at ``q``."""
         arm = self.arm
         model, data = arm.model, arm.data
         pin.forwardKinematics(model, data, q)
@@ -148,17 +153,25 @@ class DlsIk:
         err = pin.log6(m_err).vector
         jac_tool = pin.computeFrameJacobian(model, data, q, arm.tool_frame_id, pin.LOCAL)
         jac = pin.Jlog6(m_err) @ jac_tool
-        jjt = jac @ jac.T + self._eye6
-        if posture_rate <= 0:
-            return jac.T @ solve(jjt, rate * err)
-        posture = posture_rate * pin.difference(model, q, self.home_q)
+        return err, jac, jac @ jac.T + self._eye6
+
+    def _dls_step(self, q: np.ndarray, goal: pin.SE3, rate: float) -> np.ndarray:
+        """The damped-least-squares step removing ``rate`` times the pose error (no posture)."""
+        err, jac, jjt = self._task_terms(q, goal)
+        return jac.T @ solve(jjt, rate * err)
+
+    def _dls_solution(
+        self, q: np.ndarray, goal: pin.SE3, rate: float, posture_rate: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The task step and the null-space projection of the posture pull (columns of the first,
+        nv x 2), and the posture pull (nv): the step is ``sol[:, 0] + posture - sol[:, 1]``."""
+        err, jac, jjt = self._task_terms(q, goal)
+        posture = posture_rate * pin.difference(self.arm.model, q, self.home_q)
         # one solve for both the task and the null-space projection of the posture
         rhs = self._rhs
         rhs[:, 0] = rate * err
         rhs[:, 1] = jac @ posture
-        sol = jac.T @ solve(jjt, rhs)
-        dq = sol[:, 0] + posture - sol[:, 1]
-        return dq
+        return jac.T @ solve(jjt, rhs), posture
 
     def _limit_position(self, q: np.ndarray, dq: np.ndarray, dt_s: float) -> np.ndarray:
         clip_to_position_limits(dq, q, self._bounded, self._bounded_q, self._lo, self._hi, dt_s)
@@ -170,3 +183,17 @@ class DlsIk:
 
 def _as_se3(target: ToolPose | pin.SE3) -> pin.SE3:
     return target if isinstance(target, pin.SE3) else tool_pose_to_se3(target)
+
+
+@numba.njit(cache=True)
+def _tracking_velocity(
+    sol: np.ndarray, posture: np.ndarray, q: np.ndarray, bounded: np.ndarray, bounded_q: np.ndarray,
+    lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray, dt_s: float,
+) -> np.ndarray:
+    """The step ``sol[:, 0] + posture - sol[:, 1]`` of :meth:`DlsIk._dls_solution` within the
+    position limits over ``dt_s`` (s) and the speed limits (rad/s), in one compiled call."""
+    dq = np.empty(posture.size)
+    for j in range(posture.size):
+        dq[j] = sol[j, 0] + posture[j] - sol[j, 1]
+    clip_to_position_limits(dq, q, bounded, bounded_q, lower, upper, dt_s)
+    return scale_to_speed_limits(dq, vmax)
