@@ -4,11 +4,11 @@ Prints the median and p99 wall time of one tick of the grading pass subtree (rea
 rule -> insertion rule -> angle rule -> Ruckig + IK -> command) on the simulated arm in free space,
 so that the tree's own cost is measured without the sand physics; then the same subtree with every
 leaf's ``update`` replaced by one returning its last status, which is what py_trees itself costs
-per tick (the floor no rule can go below); then, unless ``--cycle-only``, runs
-``tasks/default.yaml`` end to end and reports its ``realtime_factor`` against the budget of a
-100x run (a whole control cycle, physics included, in 1 / (100 f) s). Last line: a JSON object
-with ``tick_median_us``, ``tick_p99_us``, ``hollow_tick_median_us`` and
-``default_realtime_factor``.
+per tick (the floor no rule can go below); then the median of each leaf's ``update`` over one
+pass; then, unless ``--cycle-only``, runs ``tasks/default.yaml`` end to end and reports its
+``realtime_factor`` against the budget of a 100x run (a whole control cycle, physics included, in
+1 / (100 f) s). Last line: a JSON object with ``tick_median_us``, ``tick_p99_us``,
+``hollow_tick_median_us``, ``leaf_median_us`` (per leaf name) and ``default_realtime_factor``.
 
     .venv/bin/python benchmarks/bench_tree.py [--cycles 2000] [--cycle-only]
 """
@@ -44,8 +44,9 @@ from skillgrade.world_model.tool import ToolPose
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def pass_tick_times_us(cycles: int, hollow: bool = False) -> np.ndarray:
-    """Wall time (us) of each tick of the grading pass subtree; ``hollow``: with no-op leaves."""
+def pass_subtree() -> py_trees.behaviour.Behaviour:
+    """The grading pass subtree of the default task, on the simulated arm in free space, after its
+    first tick (which builds the theta_max table of the pass: not a cycle)."""
     task = load_task(ROOT / "tasks" / "default.yaml")
     desired, initial = task.desired_profile(), task.initial_profile()
     arm_model = load_arm(task.robot.model, tool=task.tool_geometry())
@@ -64,11 +65,12 @@ def pass_tick_times_us(cycles: int, hollow: bool = False) -> np.ndarray:
     grading = build_grading(GradingParams(), ctx)
     grading_pass = next(node for node in grading.iterate() if node.name == "pass")
     ReadSensors(arm, arm_model, log_force=False).tick_once()  # as the approach's last cycle did
-    grading_pass.tick_once()  # first tick builds the theta_max table of the pass: not a cycle
-    if hollow:
-        for leaf in grading_pass.iterate():
-            if not leaf.children:
-                leaf.update = lambda status=leaf.status: status
+    grading_pass.tick_once()
+    return grading_pass
+
+
+def tick_times_us(grading_pass: py_trees.behaviour.Behaviour, cycles: int) -> np.ndarray:
+    """Wall time (us) of each tick of ``grading_pass`` until it ends or ``cycles`` ticks."""
     gc.collect()
     gc.freeze()  # as the runner does before its tick loop
     times = []
@@ -80,6 +82,41 @@ def pass_tick_times_us(cycles: int, hollow: bool = False) -> np.ndarray:
             break
     gc.unfreeze()
     return np.array(times) * 1e6
+
+
+def pass_tick_times_us(cycles: int, hollow: bool = False) -> np.ndarray:
+    """Wall time (us) of each tick of the grading pass subtree; ``hollow``: with no-op leaves."""
+    grading_pass = pass_subtree()
+    if hollow:
+        for leaf in _leaves(grading_pass):
+            leaf.update = lambda status=leaf.status: status
+    return tick_times_us(grading_pass, cycles)
+
+
+def leaf_median_us(cycles: int) -> dict[str, float]:
+    """Median wall time (us) of each leaf's ``update`` over one pass (timed apart from the tick
+    figures: the timers add their own cost to the tick)."""
+    grading_pass = pass_subtree()
+    times: dict[str, list[float]] = {}
+    for leaf in _leaves(grading_pass):
+        times[leaf.name] = []
+        leaf.update = _timed(leaf.update, times[leaf.name])
+    tick_times_us(grading_pass, cycles)
+    return {name: round(float(np.median(t)) * 1e6, 1) for name, t in times.items()}
+
+
+def _leaves(node: py_trees.behaviour.Behaviour) -> list[py_trees.behaviour.Behaviour]:
+    return [leaf for leaf in node.iterate() if not leaf.children]
+
+
+def _timed(update, into: list[float]):
+    def timed_update():
+        began = time.perf_counter()
+        status = update()
+        into.append(time.perf_counter() - began)
+        return status
+
+    return timed_update
 
 
 def default_run_realtime_factor() -> float:
@@ -108,13 +145,16 @@ def main() -> None:
     print(f"pass subtree tick: {times.size} cycles over {len(runs)} passes, median {median:.0f} us, p99 {p99:.0f} us")
     hollow = float(np.median(pass_tick_times_us(args.cycles, hollow=True)))
     print(f"the same subtree with no-op leaves (py_trees alone): median {hollow:.0f} us")
+    leaves = leaf_median_us(args.cycles)
+    print("median per leaf update: " + ", ".join(f"{name} {t:.0f} us" for name, t in leaves.items()))
     factor = None if args.cycle_only else default_run_realtime_factor()
     if factor is not None:
         rate_hz = load_task(ROOT / "tasks" / "default.yaml").robot.control_rate
         print(f"default task: {factor:.1f}x real time; 100x at {rate_hz:.0f} Hz allows "
               f"{1e6 / (100 * rate_hz):.0f} us per control cycle, physics included")
     print(json.dumps({"tick_median_us": round(median, 1), "tick_p99_us": round(p99, 1),
-                      "hollow_tick_median_us": round(hollow, 1), "default_realtime_factor": factor}))
+                      "hollow_tick_median_us": round(hollow, 1), "leaf_median_us": leaves,
+                      "default_realtime_factor": factor}))
 
 
 if __name__ == "__main__":

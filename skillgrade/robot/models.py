@@ -153,6 +153,7 @@ class ArmModel:
     home_q: np.ndarray
     _idx_q: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0, int))
     _continuous: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0, bool))
+    _last_pose: tuple[bytes, ToolPose | None] = field(repr=False, default=(b"", None))
 
     def __post_init__(self) -> None:
         joints = self.model.joints[1:]
@@ -187,8 +188,18 @@ class ArmModel:
         return pin.updateFramePlacement(self.model, self.data, self.tool_frame_id)
 
     def tool_pose(self, q: np.ndarray) -> ToolPose:
-        """The tool pose (box frame, m and rad) at ``q``."""
-        return se3_to_tool_pose(self.tool_placement(q))
+        """The tool pose (box frame, m and rad) at ``q``.
+
+        Each control cycle asks twice at the same ``q`` (the simulated arm for its contact, the
+        sensing behaviour for the blackboard), so the last answer is kept: asked again for the same
+        ``q``, it returns it without updating ``data`` (:meth:`tool_placement` always does).
+        """
+        key = q.tobytes()
+        last_key, pose = self._last_pose
+        if key != last_key or pose is None:
+            pose = se3_to_tool_pose(self.tool_placement(q))
+            self._last_pose = (key, pose)
+        return pose
 
     def capsule_placements(self, q: np.ndarray) -> list[pin.SE3]:
         """Box-frame placements of :attr:`capsules` at ``q`` (updates ``data``)."""
