@@ -69,22 +69,21 @@ def theta_min(
     C library's in the last bit, so that the bound is the same to the bit as before (issue 12).
     """
     length = tool.length_m
-    u, h, crossing = _demand_points(
+    u, h, reach, crossing = _demand_points(
         desired.x_m, desired.z_m, x_m, 0.0 if z_m is None else z_m, z_m is None, clearance_m, length
     )
-    best = float(np.max(np.minimum(np.arctan2(h, u), np.arccos(u / length)))) if u.size else 0.0
+    best = np.minimum(np.arctan2(h, u), np.arccos(reach)).max().item() if u.size else 0.0
     return float(min(max(best, crossing, 0.0), math.pi / 2))
 
 
 @numba.njit(cache=True)
 def _demand_points(
     xs: np.ndarray, zs: np.ndarray, x_m: float, z_m: float, on_target: bool, clearance_m: float, length: float
-) -> tuple[np.ndarray, np.ndarray, float]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """For :func:`theta_min` with p_control at (``x_m``, ``z_m``) (m; at the desired height if
-    ``on_target``):
-    the vertices ahead that demand an angle, as (u, h) relative to p_control (m; each demands
-    min(phi, acos(u / L))), and the largest polar angle of the crossings of the profile with the
-    circle of radius ``length`` (rad; -inf if none)."""
+    ``on_target``): the vertices ahead that demand an angle, as (u, h) relative to p_control (m)
+    and u / L (each demands min(phi, acos(u / L))), and the largest polar angle of the crossings of
+    the profile with the circle of radius ``length`` (rad; -inf if none)."""
     z_desired = np.interp(x_m, xs, zs)
     z0 = z_desired if on_target else z_m
     # the vertices ahead within reach, and the first one beyond (for the last segment)
@@ -94,6 +93,7 @@ def _demand_points(
     n = max(stop - first, 0)
     u = np.empty(n)
     h = np.empty(n)
+    reach = np.empty(n)
     relevant = 0
     crossing = -math.inf
     # the segments from p_control's own point through the vertices: where one crosses the circle
@@ -106,6 +106,7 @@ def _demand_points(
         if ub > _ON_P_CONTROL_M and ub <= length and hb > 0:
             u[relevant] = ub
             h[relevant] = hb
+            reach[relevant] = ub / length  # at most 1: ub <= length
             relevant += 1
         outside_b = ub * ub + hb * hb > length * length
         if outside_b != outside_a:
@@ -113,7 +114,7 @@ def _demand_points(
             if found and ph > 0 and pu > _ON_P_CONTROL_M:
                 crossing = max(crossing, math.atan2(ph, pu))
         ua, ha, outside_a = ub, hb, outside_b
-    return u[:relevant], h[:relevant], crossing
+    return u[:relevant], h[:relevant], reach[:relevant], crossing
 
 
 @numba.njit(cache=True)
@@ -159,76 +160,117 @@ class LinkClearance:
 
     def touches(self, q: np.ndarray, behind_x_m: float) -> bool:
         """Whether a capsule at ``q`` touches material in cells centred at x < ``behind_x_m``."""
+        z = self.height_map.z_m
         for capsule, placement in zip(self.arm.capsules, self.arm.capsule_placements(q)):
             axis = placement.rotation[:, 2] * capsule.half_length_m
             a = placement.translation - axis
             b = placement.translation + axis
-            if self._segment_touches(a, b, capsule.radius_m + self.margin_m, behind_x_m):
+            r = capsule.radius_m + self.margin_m
+            if _segment_touches(a, b, r, behind_x_m, self._xc, self._yc, self._half, z):
                 return True
         return False
 
-    def _segment_touches(self, a: np.ndarray, b: np.ndarray, r: float, behind_x_m: float) -> bool:
-        lo = np.minimum(a, b) - r
-        hi = np.maximum(a, b) + r
-        if lo[2] > self.height_map.z_m.max():
-            return False
-        x_max = min(hi[0], behind_x_m)
-        xc, half = self._xc, self._half
-        cols = np.flatnonzero((xc + half >= lo[0]) & (xc - half <= x_max) & (xc < behind_x_m))
-        rows = np.flatnonzero((self._yc + self._half >= lo[1]) & (self._yc - self._half <= hi[1]))
-        if cols.size == 0 or rows.size == 0:
-            return False
-        heights = self.height_map.z_m[rows[0] : rows[-1] + 1, cols[0] : cols[-1] + 1]
-        iy, ix = np.nonzero(heights >= lo[2])
-        if iy.size == 0:
-            return False
-        h = heights[iy, ix]
-        centre = np.column_stack((self._xc[cols[0] + ix], self._yc[rows[0] + iy], 0.5 * h))
-        half = np.column_stack((np.full(h.size, self._half), np.full(h.size, self._half), 0.5 * h))
-        # samples at most r/2 apart bound the distance from both sides (it is 1-Lipschitz):
-        # decide most cells at once, search exactly only the undecided ones
-        n = max(2, math.ceil(2.0 * float(np.linalg.norm(b - a)) / r) + 1)
-        t = np.linspace(0.0, 1.0, n)
-        points = a[None, :] + t[:, None] * (b - a)[None, :]
-        gap = np.maximum(np.abs(points[None, :, :] - centre[:, None, :]) - half[:, None, :], 0.0)
-        sampled = np.sqrt(np.einsum("ksj,ksj->ks", gap, gap)).min(axis=1)
-        if sampled.min() < r:
+
+@numba.njit(cache=True)
+def _segment_touches(
+    a: np.ndarray, b: np.ndarray, r: float, behind_x_m: float,
+    xc: np.ndarray, yc: np.ndarray, half_cell: float, z: np.ndarray,
+) -> bool:
+    """Whether the capsule of radius ``r`` (m) around segment ``a``-``b`` (box frame, m) touches a
+    column of material (cell centres ``xc``, ``yc``, heights ``z``, m) centred at x < ``behind_x_m``.
+
+    Only the cells within the capsule's bounding box matter. Samples along the segment at most
+    r/2 apart bound each cell's distance from both sides (it is 1-Lipschitz): most cells are
+    decided by them, and only the undecided ones get the exact golden-section search. Compiled
+    from the numpy version (issue 12), operation for operation."""
+    lo0, lo1, lo2 = min(a[0], b[0]) - r, min(a[1], b[1]) - r, min(a[2], b[2]) - r
+    hi0, hi1 = max(a[0], b[0]) + r, max(a[1], b[1]) + r
+    x_max = min(hi0, behind_x_m)
+    c0, c1 = _span(xc, half_cell, lo0, x_max, behind_x_m)
+    r0, r1 = _span(yc, half_cell, lo1, hi1, math.inf)
+    if c0 > c1 or r0 > r1:
+        return False
+    d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    n = max(2, math.ceil(2.0 * length / r) + 1)
+    t = np.linspace(0.0, 1.0, n)
+    margin = 0.5 * length / (n - 1)
+    undecided = []
+    for iy in range(r0, r1 + 1):
+        for ix in range(c0, c1 + 1):
+            h = z[iy, ix]
+            if h < lo2:
+                continue
+            centre = (xc[ix], yc[iy], 0.5 * h)
+            half = (half_cell, half_cell, 0.5 * h)
+            sampled = math.inf
+            for k in range(n):
+                sampled = min(sampled, _point_box_distance(a, d0, d1, d2, t[k], centre, half))
+            if sampled < r:
+                return True
+            if sampled - margin < r:
+                undecided.append((centre, half))
+    for centre, half in undecided:
+        if _golden_distance(a, b, centre, half) < r:
             return True
-        undecided = sampled - 0.5 * float(np.linalg.norm(b - a)) / (n - 1) < r
-        if not undecided.any():
-            return False
-        distance = _segment_box_distance(a, b, centre[undecided], half[undecided])
-        return bool(distance.min() < r)
+    return False
+
+
+@numba.njit(cache=True)
+def _span(centres: np.ndarray, half_cell: float, lo: float, hi: float, below: float) -> tuple[int, int]:
+    """First and last index of the cells (centres ascending, m) overlapping [lo, hi] with their
+    centre below ``below`` (m); first > last if none."""
+    first, last = 0, -1
+    for i in range(centres.size):
+        c = centres[i]
+        if c + half_cell >= lo and c - half_cell <= hi and c < below:
+            if last < first:
+                first = i
+            last = i
+    return first, last
+
+
+@numba.njit(cache=True)
+def _point_box_distance(a, d0, d1, d2, t, centre, half) -> float:
+    """Distance (m) from the point ``a + t d`` of a segment to an axis-aligned box."""
+    g0 = max(abs(a[0] + t * d0 - centre[0]) - half[0], 0.0)
+    g1 = max(abs(a[1] + t * d1 - centre[1]) - half[1], 0.0)
+    g2 = max(abs(a[2] + t * d2 - centre[2]) - half[2], 0.0)
+    return math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+
+
+@numba.njit(cache=True)
+def _golden_distance(a, b, centre, half) -> float:
+    """Distance (m) from segment ``a``-``b`` to an axis-aligned box (``centre``, ``half`` sizes).
+
+    The point-to-box distance is convex along the segment: golden-section search on t in [0, 1].
+    """
+    d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    lo, hi = 0.0, 1.0
+    t1 = hi - _GOLDEN * (hi - lo)
+    t2 = lo + _GOLDEN * (hi - lo)
+    f1 = _point_box_distance(a, d0, d1, d2, t1, centre, half)
+    f2 = _point_box_distance(a, d0, d1, d2, t2, centre, half)
+    for _ in range(30):  # interval shrinks to 0.618^30 ~ 5e-7 of the segment
+        if f1 < f2:
+            hi = t2
+        else:
+            lo = t1
+        t1 = hi - _GOLDEN * (hi - lo)
+        t2 = lo + _GOLDEN * (hi - lo)
+        f1 = _point_box_distance(a, d0, d1, d2, t1, centre, half)
+        f2 = _point_box_distance(a, d0, d1, d2, t2, centre, half)
+    ends = min(_point_box_distance(a, d0, d1, d2, 0.0, centre, half),
+               _point_box_distance(a, d0, d1, d2, 1.0, centre, half))
+    return min(min(f1, f2), ends)
 
 
 def _segment_box_distance(
     a: np.ndarray, b: np.ndarray, centre: np.ndarray, half: np.ndarray
 ) -> np.ndarray:
-    """Distance (m) from segment ``a``-``b`` to each axis-aligned box (``centre``, ``half`` sizes).
-
-    The point-to-box distance is convex along the segment: golden-section search on t in [0, 1].
-    """
-    d = b - a
-
-    def dist(t: np.ndarray) -> np.ndarray:
-        p = a[None, :] + t[:, None] * d[None, :]
-        gap = np.maximum(np.abs(p - centre) - half, 0.0)
-        return np.sqrt(np.einsum("ij,ij->i", gap, gap))
-
-    lo = np.zeros(centre.shape[0])
-    hi = np.ones(centre.shape[0])
-    t1 = hi - _GOLDEN * (hi - lo)
-    t2 = lo + _GOLDEN * (hi - lo)
-    f1, f2 = dist(t1), dist(t2)
-    for _ in range(30):  # interval shrinks to 0.618^30 ~ 5e-7 of the segment
-        left = f1 < f2
-        hi = np.where(left, t2, hi)
-        lo = np.where(left, lo, t1)
-        t1n = hi - _GOLDEN * (hi - lo)
-        t2n = lo + _GOLDEN * (hi - lo)
-        t1, t2 = t1n, t2n
-        f1, f2 = dist(t1), dist(t2)
-    return np.minimum.reduce([np.minimum(f1, f2), dist(np.zeros_like(lo)), dist(np.ones_like(lo))])
+    """Distance (m) from segment ``a``-``b`` to each axis-aligned box (rows of ``centre`` and
+    ``half`` sizes, m)."""
+    return np.array([_golden_distance(a, b, tuple(c), tuple(h)) for c, h in zip(centre, half)])
 
 
 @dataclass(frozen=True)

@@ -187,3 +187,31 @@ def test_theta_min_equals_the_numpy_reference_to_the_bit():
             clearance = 0.0 if rng.random() < 0.5 else float(rng.uniform(0, 0.005))
             expected = theta_min_reference(desired, float(x), tool, z_m=z, clearance_m=clearance)
             assert theta_min(desired, float(x), tool, z_m=z, clearance_m=clearance) == expected
+
+
+def test_link_clearance_decides_as_the_numpy_reference(gen3, gen3_ik):
+    """The compiled clearance test against the numpy one it replaced (issue 12), on rough maps
+    with the arm at angles and positions around contact: every decision is the same, and so is
+    every distance of the exact search (to the bit but for the order of a 3-term sum)."""
+    from skillgrade.robot.angle_bounds import _segment_box_distance
+    from tests.robot.clearance_reference import LinkClearanceReference, _segment_box_distance_reference
+
+    rng = np.random.default_rng(21)
+    grid = GridSpec.covering(0.85, 0.66, 0.0025)
+    decisions = []
+    for trial in range(4):
+        hm = HeightMap(grid, 0.1 + 0.1 * rng.random() * rng.random(grid.shape))
+        fast, reference = LinkClearance(gen3, hm), LinkClearanceReference(gen3, hm)
+        for theta_deg in rng.uniform(10, 85, 8):
+            x = float(rng.uniform(0.2, 0.65))
+            q = gen3_ik.solve(ToolPose(x, 0.33, 0.14, math.radians(theta_deg))).q
+            decided = fast.touches(q, x)
+            assert decided == reference.touches(q, x)
+            decisions.append(decided)
+    assert any(decisions) and not all(decisions)
+    centre, half = rng.uniform(-0.1, 0.1, (500, 3)), rng.uniform(0.001, 0.05, (500, 3))
+    a, b = rng.uniform(-0.2, 0.2, 3), rng.uniform(-0.2, 0.2, 3)
+    np.testing.assert_allclose(
+        _segment_box_distance(a, b, centre, half), _segment_box_distance_reference(a, b, centre, half),
+        rtol=1e-15, atol=0,
+    )
