@@ -19,6 +19,7 @@ iterates to convergence for approach poses and reachability checks.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numba
@@ -127,19 +128,19 @@ class DlsIk:
         goal = _as_se3(target)
         q = (self.home_q if q0 is None else q0).copy()
         model = self.arm.model
-        err = self.pose_error(q, goal)
+        err, jac, jjt = self._task_terms(q, goal)
         for it in range(max_iterations):
-            pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+            pos_err, rot_err = _norm(err[:3]), _norm(err[3:])
             if pos_err <= tolerance_m and rot_err <= tolerance_rad:
                 return IkResult(q, True, pos_err, rot_err, it)
-            dq = self._dls_step(q, goal, 1.0)
-            scale = np.max(np.abs(dq)) / max_step_rad
+            dq = jac.T @ solve(jjt, err)  # the DLS step at rate 1
+            scale = np.abs(dq).max() / max_step_rad
             if scale > 1.0:
                 dq /= scale
             dq = self._limit_position(q, dq, 1.0)
             q = pin.integrate(model, q, dq)
-            err = self.pose_error(q, goal)
-        pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+            err, jac, jjt = self._task_terms(q, goal)
+        pos_err, rot_err = _norm(err[:3]), _norm(err[3:])
         ok = pos_err <= tolerance_m and rot_err <= tolerance_rad
         return IkResult(q, ok, pos_err, rot_err, max_iterations)
 
@@ -179,6 +180,11 @@ class DlsIk:
 
     def _limit(self, q: np.ndarray, dq: np.ndarray, dt_s: float) -> np.ndarray:
         return scale_to_speed_limits(self._limit_position(q, dq, dt_s), self._vmax)
+
+
+def _norm(v: np.ndarray) -> float:
+    """``np.linalg.norm`` of a 1-D float vector (its own formula, without its dispatch)."""
+    return math.sqrt(v.dot(v))
 
 
 def _as_se3(target: ToolPose | pin.SE3) -> pin.SE3:
