@@ -142,11 +142,8 @@ class ToolMotionSmoother:
         out = self._out
         out.pass_to_input(inp)
         p = out.new_position
-        self._state = ToolMotionState(
-            ToolPose(p[0], self._y_m, p[1], p[2]),
-            np.array(out.new_velocity),
-            np.array(out.new_acceleration),
-        )
+        rates = np.array((out.new_velocity, out.new_acceleration))  # one array, two rows
+        self._state = ToolMotionState(ToolPose(p[0], self._y_m, p[1], p[2]), rates[0], rates[1])
         return self._state
 
 
