@@ -23,9 +23,11 @@ reads it with :meth:`ThetaMaxTable.at` (a few us).
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from skillgrade.robot.ik import DlsIk
@@ -61,56 +63,81 @@ def theta_min(
     theta < phi_p and L cos(theta) >= u_p, so it demands theta >= min(phi_p, acos(u_p / L)).
     Along a straight profile segment phi and acos(u / L) are monotonic, so the largest demand is at
     a vertex or where the segment crosses the circle of radius L (where both terms are equal).
+
+    Run every control cycle: a compiled kernel finds the vertices and the crossings; the vertices'
+    demand stays with numpy's arctan2 and arccos, whose vectorised (SVML) results differ from the
+    C library's in the last bit, so that the bound is the same to the bit as before (issue 12).
     """
-    z0 = desired.height_at(x_m) if z_m is None else z_m
     length = tool.length_m
-    xs, zs = desired.x_m, desired.z_m
+    u, h, reach, crossing = _demand_points(
+        desired.x_m, desired.z_m, x_m, 0.0 if z_m is None else z_m, z_m is None, clearance_m, length
+    )
+    best = np.minimum(np.arctan2(h, u), np.arccos(reach)).max().item() if u.size else 0.0
+    return float(min(max(best, crossing, 0.0), math.pi / 2))
+
+
+@numba.njit(cache=True)
+def _demand_points(
+    xs: np.ndarray, zs: np.ndarray, x_m: float, z_m: float, on_target: bool, clearance_m: float, length: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """For :func:`theta_min` with p_control at (``x_m``, ``z_m``) (m; at the desired height if
+    ``on_target``): the vertices ahead that demand an angle, as (u, h) relative to p_control (m)
+    and u / L (each demands min(phi, acos(u / L))), and the largest polar angle of the crossings of
+    the profile with the circle of radius ``length`` (rad; -inf if none)."""
+    z_desired = np.interp(x_m, xs, zs)
+    z0 = z_desired if on_target else z_m
     # the vertices ahead within reach, and the first one beyond (for the last segment)
-    first = int(np.searchsorted(xs, x_m + _ON_P_CONTROL_M, side="right"))
-    stop = min(int(np.searchsorted(xs, x_m + length, side="right")) + 1, xs.size)
-    u = xs[first:stop] - x_m
-    h = zs[first:stop] + (clearance_m - z0)
-    best = _angle_demand(u, h, length)
-    # crossings of the segments with the circle |p| = L: there the demand is the polar angle
-    u = np.concatenate(([0.0], u))
-    h = np.concatenate(([desired.height_at(x_m) + clearance_m - z0], h))
-    outside = u * u + h * h > length * length
-    for i in np.flatnonzero(outside[1:] != outside[:-1]):
-        point = _circle_crossing(u[i], h[i], u[i + 1], h[i + 1], length)
-        if point is not None and point[1] > 0 and point[0] > _ON_P_CONTROL_M:
-            best = max(best, math.atan2(point[1], point[0]))
-    return float(min(max(best, 0.0), math.pi / 2))
+    first = np.searchsorted(xs, x_m + _ON_P_CONTROL_M, side="right")
+    stop = min(np.searchsorted(xs, x_m + length, side="right") + 1, xs.size)
+    lift = clearance_m - z0
+    n = max(stop - first, 0)
+    u = np.empty(n)
+    h = np.empty(n)
+    reach = np.empty(n)
+    relevant = 0
+    crossing = -math.inf
+    # the segments from p_control's own point through the vertices: where one crosses the circle
+    # |p| = L, the demand there is the polar angle
+    ua, ha = 0.0, z_desired + clearance_m - z0
+    outside_a = ua * ua + ha * ha > length * length
+    for k in range(n):
+        ub = xs[first + k] - x_m
+        hb = zs[first + k] + lift
+        if ub > _ON_P_CONTROL_M and ub <= length and hb > 0:
+            u[relevant] = ub
+            h[relevant] = hb
+            reach[relevant] = ub / length  # at most 1: ub <= length
+            relevant += 1
+        outside_b = ub * ub + hb * hb > length * length
+        if outside_b != outside_a:
+            found, pu, ph = _circle_crossing(ua, ha, ub, hb, length)
+            if found and ph > 0 and pu > _ON_P_CONTROL_M:
+                crossing = max(crossing, math.atan2(ph, pu))
+        ua, ha, outside_a = ub, hb, outside_b
+    return u[:relevant], h[:relevant], reach[:relevant], crossing
 
 
-def _circle_crossing(ua: float, ha: float, ub: float, hb: float, radius: float) -> tuple[float, float] | None:
-    """The point where segment a-b crosses the circle of ``radius`` around the origin, if it does."""
+@numba.njit(cache=True)
+def _circle_crossing(ua: float, ha: float, ub: float, hb: float, radius: float) -> tuple[bool, float, float]:
+    """Whether segment a-b crosses the circle of ``radius`` around the origin, and where."""
     du, dh = ub - ua, hb - ha
     qa = du * du + dh * dh
     if qa == 0.0:
-        return None
+        return False, 0.0, 0.0
     qb = 2.0 * (ua * du + ha * dh)
     qc = ua * ua + ha * ha - radius * radius
     disc = qb * qb - 4.0 * qa * qc
     if disc < 0.0:
-        return None
+        return False, 0.0, 0.0
     for t in ((-qb - math.sqrt(disc)) / (2 * qa), (-qb + math.sqrt(disc)) / (2 * qa)):
         if 0.0 <= t <= 1.0:
-            return ua + t * du, ha + t * dh
-    return None
+            return True, ua + t * du, ha + t * dh
+    return False, 0.0, 0.0
 
 
 #: A profile vertex closer than this (m) ahead of p_control is p_control's own point: its polar
 #: angle is round-off.
 _ON_P_CONTROL_M = 1e-9
-
-
-def _angle_demand(u: np.ndarray, h: np.ndarray, length: float) -> float:
-    """max over points (u, h) (m, relative to p_control) of min(phi, acos(u / L)); 0 if none."""
-    relevant = (u > _ON_P_CONTROL_M) & (u <= length) & (h > 0)
-    if not relevant.any():
-        return 0.0
-    u, h = u[relevant], h[relevant]
-    return float(np.max(np.minimum(np.arctan2(h, u), np.arccos(np.minimum(u / length, 1.0)))))
 
 
 class LinkClearance:
@@ -133,76 +160,117 @@ class LinkClearance:
 
     def touches(self, q: np.ndarray, behind_x_m: float) -> bool:
         """Whether a capsule at ``q`` touches material in cells centred at x < ``behind_x_m``."""
+        z = self.height_map.z_m
         for capsule, placement in zip(self.arm.capsules, self.arm.capsule_placements(q)):
             axis = placement.rotation[:, 2] * capsule.half_length_m
             a = placement.translation - axis
             b = placement.translation + axis
-            if self._segment_touches(a, b, capsule.radius_m + self.margin_m, behind_x_m):
+            r = capsule.radius_m + self.margin_m
+            if _segment_touches(a, b, r, behind_x_m, self._xc, self._yc, self._half, z):
                 return True
         return False
 
-    def _segment_touches(self, a: np.ndarray, b: np.ndarray, r: float, behind_x_m: float) -> bool:
-        lo = np.minimum(a, b) - r
-        hi = np.maximum(a, b) + r
-        if lo[2] > self.height_map.z_m.max():
-            return False
-        x_max = min(hi[0], behind_x_m)
-        xc, half = self._xc, self._half
-        cols = np.flatnonzero((xc + half >= lo[0]) & (xc - half <= x_max) & (xc < behind_x_m))
-        rows = np.flatnonzero((self._yc + self._half >= lo[1]) & (self._yc - self._half <= hi[1]))
-        if cols.size == 0 or rows.size == 0:
-            return False
-        heights = self.height_map.z_m[rows[0] : rows[-1] + 1, cols[0] : cols[-1] + 1]
-        iy, ix = np.nonzero(heights >= lo[2])
-        if iy.size == 0:
-            return False
-        h = heights[iy, ix]
-        centre = np.column_stack((self._xc[cols[0] + ix], self._yc[rows[0] + iy], 0.5 * h))
-        half = np.column_stack((np.full(h.size, self._half), np.full(h.size, self._half), 0.5 * h))
-        # samples at most r/2 apart bound the distance from both sides (it is 1-Lipschitz):
-        # decide most cells at once, search exactly only the undecided ones
-        n = max(2, math.ceil(2.0 * float(np.linalg.norm(b - a)) / r) + 1)
-        t = np.linspace(0.0, 1.0, n)
-        points = a[None, :] + t[:, None] * (b - a)[None, :]
-        gap = np.maximum(np.abs(points[None, :, :] - centre[:, None, :]) - half[:, None, :], 0.0)
-        sampled = np.sqrt(np.einsum("ksj,ksj->ks", gap, gap)).min(axis=1)
-        if sampled.min() < r:
+
+@numba.njit(cache=True)
+def _segment_touches(
+    a: np.ndarray, b: np.ndarray, r: float, behind_x_m: float,
+    xc: np.ndarray, yc: np.ndarray, half_cell: float, z: np.ndarray,
+) -> bool:
+    """Whether the capsule of radius ``r`` (m) around segment ``a``-``b`` (box frame, m) touches a
+    column of material (cell centres ``xc``, ``yc``, heights ``z``, m) centred at x < ``behind_x_m``.
+
+    Only the cells within the capsule's bounding box matter. Samples along the segment at most
+    r/2 apart bound each cell's distance from both sides (it is 1-Lipschitz): most cells are
+    decided by them, and only the undecided ones get the exact golden-section search. Compiled
+    from the numpy version (issue 12), operation for operation."""
+    lo0, lo1, lo2 = min(a[0], b[0]) - r, min(a[1], b[1]) - r, min(a[2], b[2]) - r
+    hi0, hi1 = max(a[0], b[0]) + r, max(a[1], b[1]) + r
+    x_max = min(hi0, behind_x_m)
+    c0, c1 = _span(xc, half_cell, lo0, x_max, behind_x_m)
+    r0, r1 = _span(yc, half_cell, lo1, hi1, math.inf)
+    if c0 > c1 or r0 > r1:
+        return False
+    d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    n = max(2, math.ceil(2.0 * length / r) + 1)
+    t = np.linspace(0.0, 1.0, n)
+    margin = 0.5 * length / (n - 1)
+    undecided = []
+    for iy in range(r0, r1 + 1):
+        for ix in range(c0, c1 + 1):
+            h = z[iy, ix]
+            if h < lo2:
+                continue
+            centre = (xc[ix], yc[iy], 0.5 * h)
+            half = (half_cell, half_cell, 0.5 * h)
+            sampled = math.inf
+            for k in range(n):
+                sampled = min(sampled, _point_box_distance(a, d0, d1, d2, t[k], centre, half))
+            if sampled < r:
+                return True
+            if sampled - margin < r:
+                undecided.append((centre, half))
+    for centre, half in undecided:
+        if _golden_distance(a, b, centre, half) < r:
             return True
-        undecided = sampled - 0.5 * float(np.linalg.norm(b - a)) / (n - 1) < r
-        if not undecided.any():
-            return False
-        distance = _segment_box_distance(a, b, centre[undecided], half[undecided])
-        return bool(distance.min() < r)
+    return False
+
+
+@numba.njit(cache=True)
+def _span(centres: np.ndarray, half_cell: float, lo: float, hi: float, below: float) -> tuple[int, int]:
+    """First and last index of the cells (centres ascending, m) overlapping [lo, hi] with their
+    centre below ``below`` (m); first > last if none."""
+    first, last = 0, -1
+    for i in range(centres.size):
+        c = centres[i]
+        if c + half_cell >= lo and c - half_cell <= hi and c < below:
+            if last < first:
+                first = i
+            last = i
+    return first, last
+
+
+@numba.njit(cache=True)
+def _point_box_distance(a, d0, d1, d2, t, centre, half) -> float:
+    """Distance (m) from the point ``a + t d`` of a segment to an axis-aligned box."""
+    g0 = max(abs(a[0] + t * d0 - centre[0]) - half[0], 0.0)
+    g1 = max(abs(a[1] + t * d1 - centre[1]) - half[1], 0.0)
+    g2 = max(abs(a[2] + t * d2 - centre[2]) - half[2], 0.0)
+    return math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+
+
+@numba.njit(cache=True)
+def _golden_distance(a, b, centre, half) -> float:
+    """Distance (m) from segment ``a``-``b`` to an axis-aligned box (``centre``, ``half`` sizes).
+
+    The point-to-box distance is convex along the segment: golden-section search on t in [0, 1].
+    """
+    d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    lo, hi = 0.0, 1.0
+    t1 = hi - _GOLDEN * (hi - lo)
+    t2 = lo + _GOLDEN * (hi - lo)
+    f1 = _point_box_distance(a, d0, d1, d2, t1, centre, half)
+    f2 = _point_box_distance(a, d0, d1, d2, t2, centre, half)
+    for _ in range(30):  # interval shrinks to 0.618^30 ~ 5e-7 of the segment
+        if f1 < f2:
+            hi = t2
+        else:
+            lo = t1
+        t1 = hi - _GOLDEN * (hi - lo)
+        t2 = lo + _GOLDEN * (hi - lo)
+        f1 = _point_box_distance(a, d0, d1, d2, t1, centre, half)
+        f2 = _point_box_distance(a, d0, d1, d2, t2, centre, half)
+    ends = min(_point_box_distance(a, d0, d1, d2, 0.0, centre, half),
+               _point_box_distance(a, d0, d1, d2, 1.0, centre, half))
+    return min(min(f1, f2), ends)
 
 
 def _segment_box_distance(
     a: np.ndarray, b: np.ndarray, centre: np.ndarray, half: np.ndarray
 ) -> np.ndarray:
-    """Distance (m) from segment ``a``-``b`` to each axis-aligned box (``centre``, ``half`` sizes).
-
-    The point-to-box distance is convex along the segment: golden-section search on t in [0, 1].
-    """
-    d = b - a
-
-    def dist(t: np.ndarray) -> np.ndarray:
-        p = a[None, :] + t[:, None] * d[None, :]
-        gap = np.maximum(np.abs(p - centre) - half, 0.0)
-        return np.sqrt(np.einsum("ij,ij->i", gap, gap))
-
-    lo = np.zeros(centre.shape[0])
-    hi = np.ones(centre.shape[0])
-    t1 = hi - _GOLDEN * (hi - lo)
-    t2 = lo + _GOLDEN * (hi - lo)
-    f1, f2 = dist(t1), dist(t2)
-    for _ in range(30):  # interval shrinks to 0.618^30 ~ 5e-7 of the segment
-        left = f1 < f2
-        hi = np.where(left, t2, hi)
-        lo = np.where(left, lo, t1)
-        t1n = hi - _GOLDEN * (hi - lo)
-        t2n = lo + _GOLDEN * (hi - lo)
-        t1, t2 = t1n, t2n
-        f1, f2 = dist(t1), dist(t2)
-    return np.minimum.reduce([np.minimum(f1, f2), dist(np.zeros_like(lo)), dist(np.ones_like(lo))])
+    """Distance (m) from segment ``a``-``b`` to each axis-aligned box (rows of ``centre`` and
+    ``half`` sizes, m)."""
+    return np.array([_golden_distance(a, b, tuple(c), tuple(h)) for c, h in zip(centre, half)])
 
 
 @dataclass(frozen=True)
@@ -283,6 +351,9 @@ class ThetaMaxTable:
     def __init__(self, x_m: np.ndarray, theta_max_rad: np.ndarray) -> None:
         self.x_m = np.asarray(x_m, dtype=float)
         self.theta_max_rad = np.asarray(theta_max_rad, dtype=float)
+        # read every control cycle: as Python floats, bisect finds numpy's searchsorted index faster
+        self._x_list = self.x_m.tolist()
+        self._theta_list = self.theta_max_rad.tolist()
 
     @classmethod
     def build(
@@ -317,9 +388,10 @@ class ThetaMaxTable:
 
     def at(self, x_m: float) -> float:
         """theta_max (rad) at ``x_m`` (m): the smaller of the two neighbouring samples."""
-        i = int(np.searchsorted(self.x_m, x_m))
+        i = bisect.bisect_left(self._x_list, x_m)
+        theta = self._theta_list
         if i <= 0:
-            return float(self.theta_max_rad[0])
-        if i >= self.x_m.size:
-            return float(self.theta_max_rad[-1])
-        return float(min(self.theta_max_rad[i - 1], self.theta_max_rad[i]))
+            return theta[0]
+        if i >= len(theta):
+            return theta[-1]
+        return min(theta[i - 1], theta[i])

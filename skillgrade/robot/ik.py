@@ -19,13 +19,17 @@ iterates to convergence for approach poses and reachability checks.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import pinocchio as pin
 
+from skillgrade.robot.linalg import solve
 from skillgrade.robot.models import ArmModel
 from skillgrade.robot.tool_frame import tool_pose_to_se3
+from skillgrade.robot.velocity_limits import clip_to_position_limits, scale_to_speed_limits
 from skillgrade.world_model.tool import ToolPose
 
 
@@ -82,6 +86,7 @@ class DlsIk:
         self._hi = lim.upper_rad[self._bounded] - limit_margin_rad
         self._vmax = lim.velocity_rad_s
         self._eye6 = np.eye(6) * damping**2
+        self._rhs = np.empty((6, 2))  # the task and the posture right-hand sides, reused per step
 
     def pose_error(self, q: np.ndarray, target: pin.SE3) -> np.ndarray:
         """6-D error ``log6(M(q)^-1 target)`` in the tool frame (m, rad); updates ``arm.data``."""
@@ -97,8 +102,13 @@ class DlsIk:
         The result respects the joint velocity limits and does not carry a bounded joint past its
         position limit (minus the margin) within ``dt_s`` (s).
         """
-        dq = self._dls_step(q, _as_se3(target), self.gain / dt_s, self.posture_gain_per_s)
-        return self._limit(q, dq, dt_s)
+        goal, rate = _as_se3(target), self.gain / dt_s
+        if self.posture_gain_per_s <= 0:
+            return self._limit(q, self._dls_step(q, goal, rate), dt_s)
+        sol, posture = self._dls_solution(q, goal, rate, self.posture_gain_per_s)
+        return _tracking_velocity(
+            sol, posture, q, self._bounded, self._bounded_q, self._lo, self._hi, self._vmax, dt_s
+        )
 
     def solve(
         self,
@@ -118,25 +128,24 @@ class DlsIk:
         goal = _as_se3(target)
         q = (self.home_q if q0 is None else q0).copy()
         model = self.arm.model
-        err = self.pose_error(q, goal)
+        err, jac, jjt = self._task_terms(q, goal)
         for it in range(max_iterations):
-            pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+            pos_err, rot_err = _norm(err[:3]), _norm(err[3:])
             if pos_err <= tolerance_m and rot_err <= tolerance_rad:
                 return IkResult(q, True, pos_err, rot_err, it)
-            dq = self._dls_step(q, goal, 1.0, 0.0)
-            scale = np.max(np.abs(dq)) / max_step_rad
+            dq = jac.T @ solve(jjt, err)  # the DLS step at rate 1
+            scale = np.abs(dq).max() / max_step_rad
             if scale > 1.0:
                 dq /= scale
             dq = self._limit_position(q, dq, 1.0)
             q = pin.integrate(model, q, dq)
-            err = self.pose_error(q, goal)
-        pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+            err, jac, jjt = self._task_terms(q, goal)
+        pos_err, rot_err = _norm(err[:3]), _norm(err[3:])
         ok = pos_err <= tolerance_m and rot_err <= tolerance_rad
         return IkResult(q, ok, pos_err, rot_err, max_iterations)
 
-    def _dls_step(
-        self, q: np.ndarray, goal: pin.SE3, rate: float, posture_rate: float
-    ) -> np.ndarray:
+    def _task_terms(self, q: np.ndarray, goal: pin.SE3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The pose error (tool frame), its Jacobian ``J`` and the damped ``J J^T`` at ``q``."""
         arm = self.arm
         model, data = arm.model, arm.data
         pin.forwardKinematics(model, data, q)
@@ -145,31 +154,52 @@ class DlsIk:
         err = pin.log6(m_err).vector
         jac_tool = pin.computeFrameJacobian(model, data, q, arm.tool_frame_id, pin.LOCAL)
         jac = pin.Jlog6(m_err) @ jac_tool
-        jjt = jac @ jac.T + self._eye6
-        if posture_rate <= 0:
-            return jac.T @ np.linalg.solve(jjt, rate * err)
-        posture = posture_rate * pin.difference(model, q, self.home_q)
+        return err, jac, jac @ jac.T + self._eye6
+
+    def _dls_step(self, q: np.ndarray, goal: pin.SE3, rate: float) -> np.ndarray:
+        """The damped-least-squares step removing ``rate`` times the pose error (no posture)."""
+        err, jac, jjt = self._task_terms(q, goal)
+        return jac.T @ solve(jjt, rate * err)
+
+    def _dls_solution(
+        self, q: np.ndarray, goal: pin.SE3, rate: float, posture_rate: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The task step and the null-space projection of the posture pull (columns of the first,
+        nv x 2), and the posture pull (nv): the step is ``sol[:, 0] + posture - sol[:, 1]``."""
+        err, jac, jjt = self._task_terms(q, goal)
+        posture = posture_rate * pin.difference(self.arm.model, q, self.home_q)
         # one solve for both the task and the null-space projection of the posture
-        rhs = np.column_stack((rate * err, jac @ posture))
-        sol = jac.T @ np.linalg.solve(jjt, rhs)
-        dq = sol[:, 0] + posture - sol[:, 1]
-        return dq
+        rhs = self._rhs
+        rhs[:, 0] = rate * err
+        rhs[:, 1] = jac @ posture
+        return jac.T @ solve(jjt, rhs), posture
 
     def _limit_position(self, q: np.ndarray, dq: np.ndarray, dt_s: float) -> np.ndarray:
-        if self._bounded.size:
-            a = q[self._bounded_q]
-            lo = np.minimum((self._lo - a) / dt_s, 0.0)
-            hi = np.maximum((self._hi - a) / dt_s, 0.0)
-            dq[self._bounded] = np.clip(dq[self._bounded], lo, hi)
+        clip_to_position_limits(dq, q, self._bounded, self._bounded_q, self._lo, self._hi, dt_s)
         return dq
 
     def _limit(self, q: np.ndarray, dq: np.ndarray, dt_s: float) -> np.ndarray:
-        dq = self._limit_position(q, dq, dt_s)
-        scale = np.max(np.abs(dq) / self._vmax)
-        if scale > 1.0:
-            dq = dq / scale
-        return dq
+        return scale_to_speed_limits(self._limit_position(q, dq, dt_s), self._vmax)
+
+
+def _norm(v: np.ndarray) -> float:
+    """``np.linalg.norm`` of a 1-D float vector (its own formula, without its dispatch)."""
+    return math.sqrt(v.dot(v))
 
 
 def _as_se3(target: ToolPose | pin.SE3) -> pin.SE3:
     return target if isinstance(target, pin.SE3) else tool_pose_to_se3(target)
+
+
+@numba.njit(cache=True)
+def _tracking_velocity(
+    sol: np.ndarray, posture: np.ndarray, q: np.ndarray, bounded: np.ndarray, bounded_q: np.ndarray,
+    lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray, dt_s: float,
+) -> np.ndarray:
+    """The step ``sol[:, 0] + posture - sol[:, 1]`` of :meth:`DlsIk._dls_solution` within the
+    position limits over ``dt_s`` (s) and the speed limits (rad/s), in one compiled call."""
+    dq = np.empty(posture.size)
+    for j in range(posture.size):
+        dq[j] = sol[j, 0] + posture[j] - sol[j, 1]
+    clip_to_position_limits(dq, q, bounded, bounded_q, lower, upper, dt_s)
+    return scale_to_speed_limits(dq, vmax)
