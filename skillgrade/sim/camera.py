@@ -36,6 +36,7 @@ from skillgrade.perception.camera_model import (
     CameraIntrinsics,
     CameraPose,
 )
+from skillgrade.sim import ray_march
 from skillgrade.world_model.heightmap import HeightMap
 
 _Z_REF_M = 1.0  # datasheet figures are quoted at 1 m
@@ -74,36 +75,26 @@ class Capsule:
     radius_m: float
 
     def ray_hit(self, origin: np.ndarray, dirs: np.ndarray) -> np.ndarray:
-        """Ray parameter of the first hit (inf if none) for rays ``origin + t dirs``."""
+        """Ray parameter of the first hit (inf if none) for rays ``origin + t dirs`` (``(h, w, 3)``)."""
+        t = np.full(dirs.shape[:-1], np.inf)
+        self.lower_hits(t, origin, dirs, (0, t.shape[0], 0, t.shape[1]))
+        return t
+
+    def lower_hits(self, t: np.ndarray, origin: np.ndarray, dirs: np.ndarray,
+                   pixels: tuple[int, int, int, int]) -> None:
+        """Lower ``t`` (h, w) to this capsule's hits in the pixels ``(v0, v1, u0, u1)`` of ``dirs``."""
         a = np.asarray(self.p0_m, float)
         b = np.asarray(self.p1_m, float)
         r = self.radius_m
+        # The per-capsule scalars as the numpy implementation formed them (bit-identical hits).
         ab = b - a
         ab2 = float(ab @ ab)
         oa = origin - a
-        best = np.full(dirs.shape[:-1], np.inf)
-        if ab2 > 0:
-            # Infinite cylinder, then keep hits between the end caps.
-            d_ab = dirs @ ab
-            o_ab = float(oa @ ab)
-            dd = np.einsum("...i,...i->...", dirs, dirs)
-            od = dirs @ oa
-            qa = dd - d_ab**2 / ab2
-            qb = od - d_ab * o_ab / ab2
-            qc = float(oa @ oa) - o_ab**2 / ab2 - r * r
-            disc = qb * qb - qa * qc
-            ok = (disc >= 0) & (qa > 1e-15)
-            t = np.where(ok, (-qb - np.sqrt(np.maximum(disc, 0))) / np.where(qa > 1e-15, qa, 1), np.inf)
-            s = (o_ab + t * d_ab) / ab2
-            best = np.where(ok & (t > 0) & (s >= 0) & (s <= 1), t, best)
-        for c in (a, b):
-            oc = origin - c
-            dd = np.einsum("...i,...i->...", dirs, dirs)
-            qb = dirs @ oc
-            disc = qb * qb - dd * (float(oc @ oc) - r * r)
-            t = np.where(disc >= 0, (-qb - np.sqrt(np.maximum(disc, 0))) / dd, np.inf)
-            best = np.minimum(best, np.where(t > 0, t, np.inf))
-        return best
+        o_ab = float(oa @ ab)
+        qc = float(oa @ oa) - o_ab**2 / ab2 - r * r if ab2 > 0 else 0.0
+        oc2 = [float((origin - c) @ (origin - c)) - r * r for c in (a, b)]
+        ray_march.capsule_hits(t, dirs, *pixels, np.asarray(origin, float), a, b, ab, ab2, o_ab, oa, qc,
+                               float(r), oc2[0], oc2[1])
 
 
 @dataclass(frozen=True)
@@ -115,19 +106,19 @@ class Box:
     rotation: tuple = field(default=((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)))
 
     def ray_hit(self, origin: np.ndarray, dirs: np.ndarray) -> np.ndarray:
-        """Ray parameter of the first hit (inf if none), slab method in the box's own axes."""
+        """Ray parameter of the first hit (inf if none) for rays ``origin + t dirs`` (``(h, w, 3)``)."""
+        t = np.full(dirs.shape[:-1], np.inf)
+        self.lower_hits(t, origin, dirs, (0, t.shape[0], 0, t.shape[1]))
+        return t
+
+    def lower_hits(self, t: np.ndarray, origin: np.ndarray, dirs: np.ndarray,
+                   pixels: tuple[int, int, int, int]) -> None:
+        """Lower ``t`` (h, w) to this box's hits in the pixels ``(v0, v1, u0, u1)`` of ``dirs``
+        (slab method in the box's own axes)."""
         r = np.asarray(self.rotation, float)
         o = (origin - np.asarray(self.centre_m, float)) @ r
-        d = dirs @ r
         h = np.asarray(self.half_extents_m, float)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            inv = 1.0 / d
-            t1 = (-h - o) * inv
-            t2 = (h - o) * inv
-        t_near = np.nanmax(np.minimum(t1, t2), axis=-1)
-        t_far = np.nanmin(np.maximum(t1, t2), axis=-1)
-        hit = (t_near <= t_far) & (t_far > 0)
-        return np.where(hit, np.where(t_near > 0, t_near, t_far), np.inf)
+        ray_march.box_hits(t, dirs, *pixels, np.ascontiguousarray(r), -h - o, h - o)
 
 
 Occluder = Capsule | Box
@@ -161,6 +152,7 @@ class DepthCamera:
         self.march_step_m = float(march_step_m)
         self._rng = np.random.default_rng(seed)
         self._rays_cam = self.intrinsics.pixel_rays()
+        self._dirs_cache: dict[bytes, np.ndarray] = {}
         self._fb = self.intrinsics.fx_px * self.baseline_m  # f B (px m)
 
     @property
@@ -190,17 +182,27 @@ class DepthCamera:
     ) -> np.ndarray:
         """True depth (m along the optical axis, float64) seen from ``pose``; 0 where nothing is hit."""
         pose = pose or self.pose
-        dirs = self._rays_cam @ pose.rotation.T  # box frame, camera-z component = 1
+        dirs = self._box_rays(pose)
         origin = pose.position_m
         t = self._surface_hit(height_map, origin, dirs)
         for occ in occluders:
             # Only the pixels inside the occluder's projected bounding box can see it.
             v0, v1, u0, u1 = self._pixel_bounds(occ, pose)
             if v1 > v0 and u1 > u0:
-                sub = t[v0:v1, u0:u1]
-                np.minimum(sub, occ.ray_hit(origin, dirs[v0:v1, u0:u1]), out=sub)
+                occ.lower_hits(t, origin, dirs, (v0, v1, u0, u1))
         # Camera-frame z of origin + t dirs is t itself (rays are scaled to unit camera z).
-        return np.where(np.isfinite(t), t, 0.0)
+        t[~np.isfinite(t)] = 0.0
+        return t
+
+    def _box_rays(self, pose: CameraPose) -> np.ndarray:
+        """``(h, w, 3)`` pixel rays in the box frame (camera-z component 1), cached per rotation
+        (the stereo pair shares one)."""
+        key = pose.rotation.tobytes()
+        if key not in self._dirs_cache:
+            if len(self._dirs_cache) > 4:
+                self._dirs_cache.clear()
+            self._dirs_cache[key] = np.ascontiguousarray(self._rays_cam @ pose.rotation.T)
+        return self._dirs_cache[key]
 
     def _pixel_bounds(self, occ: Occluder, pose: CameraPose) -> tuple[int, int, int, int]:
         """Pixel rows/columns ``(v0, v1, u0, u1)`` that contain the occluder's projection."""
@@ -231,126 +233,34 @@ class DepthCamera:
         """Ray parameter (= camera depth, m) of each pixel's first surface crossing; inf if none.
 
         Each ray starts just above an upper bound of the surface along its own path (the height map
-        dilated by the largest horizontal travel of any ray over the height range), so over the
-        mostly smooth bed it brackets the crossing within a step or two; rays that have crossed
-        leave the march. The bracket is then refined by bisection and a final secant step.
+        dilated by the ray's horizontal travel over the height range, in radii of 4, 8, 16, ...
+        cells, the tightest that covers it), so over the mostly smooth bed it brackets the crossing
+        within a step or two. The bracket is then refined by bisection and a final secant step
+        (:func:`skillgrade.sim.ray_march.march_rays`).
         """
         g = hm.grid
         z_map = np.ascontiguousarray(hm.z_m, dtype=np.float32)
-        shape = dirs.shape[:-1]
         d = dirs.reshape(-1, 3)
-        dz = d[:, 2]
         z_top = float(z_map.max()) + 1e-3
         z_bot = float(z_map.min()) - 1e-3
         # Map coordinates are affine in the ray parameter t: m = m0 + t * dm.
         mx0 = (origin[0] - g.origin_x_m) / g.cell_m - 0.5
         my0 = (origin[1] - g.origin_y_m) / g.cell_m - 0.5
-        dmx = d[:, 0] / g.cell_m
-        dmy = d[:, 1] / g.cell_m
-        t_hit = np.full(dz.shape, np.inf)
-        down = dz < -1e-9
-        idx = np.flatnonzero(down)
-        if idx.size == 0:
-            return t_hit.reshape(shape)
-        inv = 1.0 / dz[idx]
-        t_a = (z_top - origin[2]) * inv  # ray parameter at z_top and at z_bot
-        t_b = (z_bot - origin[2]) * inv
-        # Rays whose path over the height range stays off the grid see nothing.
-        xa, xb = mx0 + t_a * dmx[idx], mx0 + t_b * dmx[idx]
-        ya, yb = my0 + t_a * dmy[idx], my0 + t_b * dmy[idx]
-        on = ~(
-            (np.maximum(xa, xb) < -0.5) | (np.minimum(xa, xb) > g.nx - 0.5)
-            | (np.maximum(ya, yb) < -0.5) | (np.minimum(ya, yb) > g.ny - 0.5)
-        )
-        on = np.flatnonzero(on)  # integer gathers are about three times faster than masks
-        idx, t_a, t_b, inv = idx[on], t_a[on], t_b[on], inv[on]
-        if idx.size == 0:
-            return t_hit.reshape(shape)
-        # Upper bound of the surface along each ray: the map dilated by the ray's horizontal travel,
-        # sampled at the ray's mid-height point clamped onto the grid (still within the travel).
-        # Near-vertical rays (the image centre) travel little, so rays are grouped by their own
-        # travel and each group uses the tightest dilation that still covers it.
-        travel = np.hypot(xa - xb, ya - yb)[on] + 2.0  # cells
-        ox, oy, oz = mx0, my0, float(origin[2])
-        ax, ay, az = dmx[idx], dmy[idx], dz[idx]  # per-ray slopes of the live rays
-        t_mid = 0.5 * (t_a + t_b)
-        sx = np.clip(ox + t_mid * ax, 0, g.nx - 1)
-        sy = np.clip(oy + t_mid * ay, 0, g.ny - 1)
-        z_up = np.empty(idx.size)
-        radius = 4
-        todo = np.ones(idx.size, dtype=bool)
-        while todo.any():
-            grp = todo & (travel <= radius)
-            if grp.any():
-                k = 2 * radius + 1
-                bound = cv2.dilate(z_map, np.ones((k, k), np.uint8), borderType=cv2.BORDER_REPLICATE)
-                todo &= ~grp
-                grp = np.flatnonzero(grp)
-                z_up[grp] = self._sample(bound, sx[grp], sy[grp], -1e3)
-            radius *= 2
-        z_start = np.minimum(np.maximum(z_up, z_bot) + 1e-3, z_top)
-        t0 = (z_start - oz) * inv
-        dt = -self.march_step_m * inv  # t per vertical march step (> 0)
+        oz = float(origin[2])
+        levels = np.empty(d.shape[0], dtype=np.int8)
+        top = ray_march.ray_levels(d, oz, mx0, my0, g.cell_m, g.nx, g.ny, z_top, z_bot, levels)
+        t_hit = np.empty(d.shape[0])
+        if top < 0:
+            t_hit[:] = np.inf
+            return t_hit.reshape(dirs.shape[:-1])
+        bounds = np.empty((top + 1, *z_map.shape), dtype=np.float32)
+        for level in range(top + 1):
+            k = 2 * (4 << level) + 1
+            cv2.dilate(z_map, np.ones((k, k), np.uint8), dst=bounds[level], borderType=cv2.BORDER_REPLICATE)
         n_max = int(math.ceil((z_top - z_bot) / self.march_step_m)) + 1
-
-        def gap(t, bx, by, bz):
-            return oz + t * bz - self._sample(z_map, ox + t * bx, oy + t * by, -1e3)
-
-        n = idx.size
-        lo_out, hi_out = t0.copy(), t0.copy()
-        glo_out, ghi_out = np.zeros(n), np.zeros(n)
-        found = np.zeros(n, dtype=bool)
-        g0 = gap(t0, ax, ay, az)
-        # A start already below the surface (round-off at the bound) is a hit at the start.
-        found[g0 <= 0] = True
-        act = np.flatnonzero(g0 > 0)
-        lo, g_lo = t0[act], g0[act]
-        bx, by, bz, bdt, bend = ax[act], ay[act], az[act], dt[act], t_b[act]
-        for _ in range(n_max):
-            if act.size == 0:
-                break
-            t = lo + bdt
-            gk = gap(t, bx, by, bz)
-            hit = gk <= 0
-            h = np.flatnonzero(hit)
-            if h.size:
-                a = act[h]
-                lo_out[a], hi_out[a] = lo[h], t[h]
-                glo_out[a], ghi_out[a] = g_lo[h], gk[h]
-                found[a] = True
-            keep = np.flatnonzero(~hit & (t < bend))
-            act, lo, g_lo = act[keep], t[keep], gk[keep]
-            bx, by, bz, bdt, bend = bx[keep], by[keep], bz[keep], bdt[keep], bend[keep]
-        f = np.flatnonzero(found)
-        lo, hi, g_lo, g_hi = lo_out[f], hi_out[f], glo_out[f], ghi_out[f]
-        bx, by, bz = ax[f], ay[f], az[f]
-        for _ in range(6):  # bisection, then one secant step in the final bracket
-            mid = 0.5 * (lo + hi)
-            gm = gap(mid, bx, by, bz)
-            under = gm <= 0
-            hi = np.where(under, mid, hi)
-            g_hi = np.where(under, gm, g_hi)
-            lo = np.where(under, lo, mid)
-            g_lo = np.where(under, g_lo, gm)
-        denom = g_lo - g_hi
-        frac = np.where(denom > 0, g_lo / np.where(denom > 0, denom, 1.0), 0.5)
-        t_hit[idx[f]] = lo + np.clip(frac, 0.0, 1.0) * (hi - lo)
-        return t_hit.reshape(shape)
-
-    @staticmethod
-    def _sample(img: np.ndarray, mx: np.ndarray, my: np.ndarray, outside: float) -> np.ndarray:
-        """Bilinear samples (float32, as ``img``) of ``img`` at map coordinates (cell units) ``mx``,
-        ``my``; ``outside`` off it."""
-        n = mx.size
-        w = 4096  # cv2.remap wants maps below 32767 px a side
-        rows = max(1, -(-n // w))
-        maps = np.empty((2, rows * w), dtype=np.float32)
-        maps[:, n:] = 0.0  # the tail of the last map row samples anything on the map
-        maps[0, :n] = mx  # rounded to float32 on assignment
-        maps[1, :n] = my
-        out = cv2.remap(img, maps[0].reshape(rows, w), maps[1].reshape(rows, w), cv2.INTER_LINEAR,
-                        borderMode=cv2.BORDER_CONSTANT, borderValue=outside)
-        return out.reshape(-1)[:n]
+        ray_march.march_rays(z_map, bounds, levels, d, np.asarray(origin, float), mx0, my0, g.cell_m,
+                             z_top, z_bot, self.march_step_m, n_max, t_hit)
+        return t_hit.reshape(dirs.shape[:-1])
 
     # -------------------------------------------------------------- capture
     def capture(self, height_map: HeightMap, occluders: Sequence[Occluder] = ()) -> np.ndarray:
@@ -382,15 +292,9 @@ class DepthCamera:
         """True where the point seen in the (left) image is also visible from the right camera."""
         right = self.pose.shifted(np.array([self.baseline_m, 0.0, 0.0]))
         depth_r = self.render(hm, occluders, right)
-        p_box = self.pose.to_box(self._rays_cam * depth[..., None])
-        p_r = right.to_camera(p_box)
-        p_r[..., 2] = np.where(depth > 0, p_r[..., 2], 1.0)  # keep the projection finite
-        u, v = self.intrinsics.project(p_r)
-        ui = np.rint(np.clip(u, -1, depth.shape[1])).astype(int)
-        vi = np.rint(np.clip(v, -1, depth.shape[0])).astype(int)
-        inside = (ui >= 0) & (ui < depth.shape[1]) & (vi >= 0) & (vi < depth.shape[0]) & (depth > 0)
-        seen = np.zeros(depth.shape, dtype=bool)
-        dr = depth_r[np.clip(vi, 0, depth.shape[0] - 1), np.clip(ui, 0, depth.shape[1] - 1)]
-        # Visible if nothing in the right view is clearly in front of the point (3 mm + 0.5 %).
-        seen[inside] = (dr[inside] > 0) & (dr[inside] >= p_r[..., 2][inside] * 0.995 - 3e-3)
+        intr = self.intrinsics
+        seen = np.empty(depth.shape, dtype=bool)
+        ray_march.seen_by_right(depth, depth_r, self._rays_cam, self.pose.rotation, self.pose.position_m,
+                                right.rotation, right.position_m, intr.fx_px, intr.fy_px, intr.cx_px,
+                                intr.cy_px, seen)
         return seen

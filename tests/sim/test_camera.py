@@ -102,3 +102,101 @@ def test_render_finds_the_first_crossing_behind_steps_and_heaps():
     first = t[below.argmax(axis=1)]
     err = np.abs(depth[v, u] - first)[has]
     assert has.sum() > 3000 and err.max() < 5e-4
+
+
+# ---------------------------------------------------------------- kernels against the oracle
+# The numpy implementation the kernels replaced is the reference (tests/sim/reference/camera_ref.py).
+from pathlib import Path  # noqa: E402
+
+import cv2  # noqa: E402
+
+from skillgrade.sim import ray_march  # noqa: E402
+from tests.sim.reference.camera_ref import ReferenceDepthCamera, ray_hit  # noqa: E402
+
+FULL_GRID = GridSpec.covering(0.85, 0.66, 0.0025)
+RECORDED = Path(__file__).parent / "data" / "camera" / "mid_pass_height_map.npz"
+YAWED = CameraPose.looking_down(0.40, 0.30, 1.0, yaw_rad=0.3)
+
+
+def recorded_height_map() -> HeightMap:
+    """The surface mid-way through bench_sim's pass (seed 1): pile ahead of the plate, cut behind."""
+    z = np.load(RECORDED)["z_m"].astype(float)
+    assert z.shape == FULL_GRID.shape
+    return HeightMap(FULL_GRID, z)
+
+
+def random_height_map(seed: int) -> HeightMap:
+    """Rough random bed with a trench, a heap and single-cell spikes (steep walls for the march)."""
+    rng = np.random.default_rng(seed)
+    x, y = np.meshgrid(FULL_GRID.x_centres_m, FULL_GRID.y_centres_m)
+    z = 0.08 + rng.uniform(0, 0.05) * np.sin(2 * np.pi * x / rng.uniform(0.1, 0.5))
+    z[(x > 0.3) & (x < 0.5) & (np.abs(y - 0.33) < 0.075)] -= 0.04
+    z += 0.1 * np.maximum(0.0, 1.0 - np.hypot(x - rng.uniform(0.2, 0.7), y - 0.33) / 0.08)
+    z += rng.normal(0.0, 0.002, z.shape)
+    spikes = rng.random(z.shape) < 0.002
+    z[spikes] += rng.uniform(0.0, 0.05, spikes.sum())
+    return HeightMap(FULL_GRID, z)
+
+
+ARM = [  # capsules where the arm stands over the box: forearm, wrist, plate holder
+    Capsule((0.30, 0.33, 0.14), (0.36, 0.33, 0.30), 0.035),
+    Capsule((0.36, 0.33, 0.30), (0.55, 0.40, 0.55), 0.045),
+    Capsule((0.55, 0.40, 0.55), (0.70, 0.62, 0.75), 0.05),
+]
+BLOCK = Box((0.20, 0.20, 0.30), (0.02, 0.03, 0.02), ((0.8, -0.6, 0.0), (0.6, 0.8, 0.0), (0.0, 0.0, 1.0)))
+
+
+def test_sampler_is_cv2_remap_bit_for_bit():
+    # On and off the image, the border taps and the all-outside constant included.
+    rng = np.random.default_rng(0)
+    img = rng.normal(0.1, 0.02, (37, 53)).astype(np.float32)
+    mx = rng.uniform(-3, 56, 100_000).astype(np.float32)
+    my = rng.uniform(-3, 40, 100_000).astype(np.float32)
+    mx[:50], my[:50] = -1.0, 5.5  # exact integers and halves on the border
+    mx[50:100], my[50:100] = 52.0, 36.0
+    ref = cv2.remap(img, mx.reshape(-1, 1000), my.reshape(-1, 1000), cv2.INTER_LINEAR,
+                    borderMode=cv2.BORDER_CONSTANT, borderValue=-1e3).ravel()
+    out = np.array([ray_march.sample_bilinear(img, x, y, np.float32(-1e3)) for x, y in zip(mx, my)])
+    np.testing.assert_array_equal(out, ref)
+
+
+@pytest.mark.parametrize("pose", [None, YAWED], ids=["down", "yawed"])
+@pytest.mark.parametrize("surface", ["recorded", 3, 4])
+def test_render_equals_the_numpy_march(surface, pose):
+    hm = recorded_height_map() if surface == "recorded" else random_height_map(surface)
+    new = DepthCamera(pose=pose).render(hm)
+    ref = ReferenceDepthCamera(pose=pose).render(hm)
+    assert (ref > 0).sum() > 100_000
+    np.testing.assert_array_equal(new, ref)  # bit-identical
+
+
+@pytest.mark.parametrize("pose", [None, YAWED], ids=["down", "yawed"])
+def test_occluder_hits_equal_the_numpy_ray_tests(pose):
+    cam = DepthCamera(pose=pose)
+    pose = cam.pose
+    dirs = cam._box_rays(pose)
+    for occ in [*ARM, BLOCK, Capsule((0.4, 0.3, 0.5), (0.4, 0.3, 0.5), 0.03)]:  # the last: a sphere
+        new, ref = occ.ray_hit(pose.position_m, dirs), ray_hit(occ, pose.position_m, dirs)
+        assert np.array_equal(np.isfinite(new), np.isfinite(ref)) and np.isfinite(ref).sum() > 100
+        # numpy forms d.d (einsum) and d.ab (matvec) with its own summation: last-bit differences.
+        np.testing.assert_allclose(new[np.isfinite(ref)], ref[np.isfinite(ref)], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("noise", [CameraNoise(), CameraNoise.ideal()], ids=["noisy", "ideal"])
+def test_capture_equals_the_numpy_camera(noise):
+    # Renders of both views, occluders, stereo check, blur, noise streams, quantisation, dropouts.
+    hm = recorded_height_map()
+    new = DepthCamera(noise=noise, seed=7)
+    ref = ReferenceDepthCamera(noise=noise, seed=7)
+    for occluders in ((), [*ARM, BLOCK]):
+        a, b = new.capture(hm, occluders), ref.capture(hm, occluders)
+        assert (b > 0).sum() > 100_000
+        np.testing.assert_array_equal(a, b)
+
+
+def test_the_oracle_comparison_can_fail():
+    # Another coarse step gives other brackets, hence other last bits: bit equality is a sharp test.
+    hm = random_height_map(3)
+    ref = ReferenceDepthCamera().render(hm)
+    off = DepthCamera(march_step_m=0.005).render(hm)
+    assert not np.array_equal(off, ref)

@@ -1,0 +1,363 @@
+"""Compiled kernels of the depth camera (DESIGN §4, "Depth camera"; issue 12): ray march, occluders,
+stereo check.
+
+Plain loops under ``@numba.njit(cache=True)``, one ray (pixel) at a time; no parallel loops and no
+fastmath, so every frame is deterministic. They are exact ports of the numpy code they replaced
+(kept in ``tests/sim/reference/camera_ref.py``) and give bit-identical depth:
+
+* the height field is sampled as OpenCV 5's ``cv2.remap`` (``INTER_LINEAR``, float32 image and
+  float32 map coordinates, ``BORDER_CONSTANT``) computes it: floor and fraction in float32, then
+  two fused multiply-adds along x and one along y (its SIMD path's ``v_fma``), a constant outside
+  value when all four taps are off the image and per-tap constants on the border;
+* numpy's ``(..., 3) @ (3, 3)`` products are a product and two fused multiply-adds in the order
+  of the inner index, which :func:`dot3` reproduces.
+
+Units: metres for points and ray parameters, grid cells for map coordinates, pixels for images.
+Rays are scaled to unit camera z, so a ray parameter is the camera-frame depth.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
+
+
+@intrinsic
+def _fma32(typingctx, a, b, c):
+    """``a * b + c`` rounded once (float32), LLVM's ``llvm.fma``."""
+    sig = types.float32(types.float32, types.float32, types.float32)
+
+    def codegen(context, builder, signature, args):
+        f32 = ir.FloatType()
+        fn = builder.module.declare_intrinsic("llvm.fma", [f32], ir.FunctionType(f32, [f32, f32, f32]))
+        return builder.call(fn, args)
+
+    return sig, codegen
+
+
+@intrinsic
+def _fma64(typingctx, a, b, c):
+    """``a * b + c`` rounded once (float64), LLVM's ``llvm.fma``."""
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        f64 = ir.DoubleType()
+        fn = builder.module.declare_intrinsic("llvm.fma", [f64], ir.FunctionType(f64, [f64, f64, f64]))
+        return builder.call(fn, args)
+
+    return sig, codegen
+
+
+_OUTSIDE = np.float32(-1e3)  # surface height off the map (m): no ray meets it
+
+
+@numba.njit(cache=True, inline="always")
+def dot3(x0: float, x1: float, x2: float, y0: float, y1: float, y2: float) -> float:
+    """``x . y`` as numpy's matmul forms it for an inner size of 3 (product, then two FMAs)."""
+    return _fma64(x2, y2, _fma64(x1, y1, x0 * y0))
+
+
+@numba.njit(cache=True, inline="always")
+def sample_bilinear(img, mx, my, outside):
+    """Bilinear sample (float32) of the float32 image ``img`` at map coordinates ``mx, my``
+    (float32, pixel centres at integers), ``outside`` off it: exactly ``cv2.remap`` (module doc)."""
+    rows, cols = img.shape
+    fx = np.floor(mx)
+    fy = np.floor(my)
+    ix = int(fx)
+    iy = int(fy)
+    sx = mx - fx
+    sy = my - fy
+    if 0 <= ix < cols - 1 and 0 <= iy < rows - 1:
+        p00 = img[iy, ix]
+        p01 = img[iy, ix + 1]
+        p10 = img[iy + 1, ix]
+        p11 = img[iy + 1, ix + 1]
+    else:
+        if ix + 1 < 0 or ix + 1 >= cols + 1 or iy + 1 < 0 or iy + 1 >= rows + 1:
+            return outside
+        in_x0 = 0 <= ix < cols
+        in_x1 = 0 <= ix + 1 < cols
+        in_y0 = 0 <= iy < rows
+        in_y1 = 0 <= iy + 1 < rows
+        p00 = img[iy, ix] if in_x0 and in_y0 else outside
+        p01 = img[iy, ix + 1] if in_x1 and in_y0 else outside
+        p10 = img[iy + 1, ix] if in_x0 and in_y1 else outside
+        p11 = img[iy + 1, ix + 1] if in_x1 and in_y1 else outside
+    v0 = _fma32(sx, p01 - p00, p00)
+    v1 = _fma32(sx, p11 - p10, p10)
+    return _fma32(sy, v1 - v0, v0)
+
+
+@numba.njit(cache=True, inline="always")
+def _gap(z_map, t, ox, oy, oz, bx, by, bz):
+    """Height (m) of the ray point at parameter ``t`` above the surface below it."""
+    z = sample_bilinear(z_map, np.float32(ox + t * bx), np.float32(oy + t * by), _OUTSIDE)
+    return oz + t * bz - np.float64(z)
+
+
+@numba.njit(cache=True, inline="always")
+def _level(travel):
+    """Smallest level ``L`` whose radius ``4 * 2**L`` (cells) is at least ``travel`` (cells)."""
+    level = 0
+    radius = 4
+    while travel > radius:
+        radius *= 2
+        level += 1
+    return level
+
+
+@numba.njit(cache=True)
+def ray_levels(dirs, oz, mx0, my0, cell_m, nx, ny, z_top, z_bot, levels):
+    """Dilation level of each ray's start bound; -1 for rays that cannot meet the surface.
+
+    A ray of ``dirs`` (n, 3; box frame) that points down and whose path between ``z_top`` and
+    ``z_bot`` (m) touches the grid gets the smallest level ``L`` whose dilation radius
+    ``4 * 2**L`` cells covers its horizontal travel (+2 cells) over that height range. Writes
+    ``levels`` (n,) and returns the largest level (-1 if none).
+    """
+    top = -1
+    for i in range(dirs.shape[0]):
+        levels[i] = -1
+        dz = dirs[i, 2]
+        if not dz < -1e-9:
+            continue
+        inv = 1.0 / dz
+        t_a = (z_top - oz) * inv
+        t_b = (z_bot - oz) * inv
+        dmx = dirs[i, 0] / cell_m
+        dmy = dirs[i, 1] / cell_m
+        xa = mx0 + t_a * dmx
+        xb = mx0 + t_b * dmx
+        ya = my0 + t_a * dmy
+        yb = my0 + t_b * dmy
+        if (max(xa, xb) < -0.5 or min(xa, xb) > nx - 0.5
+                or max(ya, yb) < -0.5 or min(ya, yb) > ny - 0.5):
+            continue
+        ex = xa - xb
+        ey = ya - yb
+        travel = math.sqrt(ex * ex + ey * ey) + 2.0
+        level = _level(travel)
+        if abs(travel - (4 << level)) < 1e-9 * travel or abs(travel - (2 << level)) < 1e-9 * travel:
+            level = _level(math.hypot(ex, ey) + 2.0)  # numpy's hypot, where the last bit decides
+        levels[i] = level
+        top = max(top, level)
+    return top
+
+
+_CHUNK = 2048  # rays marched together: their sample chains overlap in the CPU (cache-sized work arrays)
+
+
+@numba.njit(cache=True)
+def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_bot, step_m, n_max,
+               t_hit):
+    """Ray parameter (= camera depth, m) of each ray's first crossing of the surface; inf if none.
+
+    ``z_map`` (ny, nx) float32 heights (m); ``bounds[L]`` the map dilated by ``4 * 2**L`` cells
+    (upper bounds of the surface, float32); ``levels`` from :func:`ray_levels`. Each ray starts
+    1 mm above its bound sampled at its mid-height point (clamped onto the grid), marches down in
+    vertical steps of ``step_m`` (at most ``n_max``) until it is below the surface or past
+    ``z_bot``, and refines the bracket by 6 bisections and one secant step. Writes ``t_hit`` (n,).
+
+    Rays go in chunks, phase by phase (start, march, bisection): within a phase the rays'
+    computations are independent, so their memory and branch latencies overlap instead of adding
+    up along each ray's chain. Every ray's own arithmetic is the same as one at a time.
+    """
+    ny, nx = z_map.shape
+    ox, oy, oz = mx0, my0, origin[2]
+    ray = np.empty(_CHUNK, dtype=np.int64)
+    bx = np.empty(_CHUNK)
+    by = np.empty(_CHUNK)
+    bz = np.empty(_CHUNK)
+    t_end = np.empty(_CHUNK)
+    dt = np.empty(_CHUNK)
+    lo = np.empty(_CHUNK)
+    hi = np.empty(_CHUNK)
+    g_lo = np.empty(_CHUNK)
+    g_hi = np.empty(_CHUNK)
+    active = np.empty(_CHUNK, dtype=np.int64)
+    found = np.empty(_CHUNK, dtype=np.int64)
+    t_hit[:] = np.inf
+    i = 0
+    n = dirs.shape[0]
+    while i < n:
+        m = 0
+        while i < n and m < _CHUNK:
+            if levels[i] >= 0:
+                ray[m] = i
+                m += 1
+            i += 1
+        # Start: 1 mm above the ray's upper bound; a start already below the surface (round-off
+        # at the bound) is a hit at the start.
+        n_act = 0
+        n_found = 0
+        for j in range(m):
+            r = ray[j]
+            bz[j] = dirs[r, 2]
+            inv = 1.0 / bz[j]
+            t_a = (z_top - oz) * inv
+            t_end[j] = (z_bot - oz) * inv
+            bx[j] = dirs[r, 0] / cell_m
+            by[j] = dirs[r, 1] / cell_m
+            t_mid = 0.5 * (t_a + t_end[j])
+            sx = min(max(ox + t_mid * bx[j], 0.0), nx - 1.0)
+            sy = min(max(oy + t_mid * by[j], 0.0), ny - 1.0)
+            z_up = np.float64(sample_bilinear(bounds[levels[r]], np.float32(sx), np.float32(sy), _OUTSIDE))
+            z_start = min(max(z_up, z_bot) + 1e-3, z_top)
+            t0 = (z_start - oz) * inv
+            dt[j] = -step_m * inv
+            lo[j] = t0
+            hi[j] = t0
+            g0 = _gap(z_map, t0, ox, oy, oz, bx[j], by[j], bz[j])
+            if g0 <= 0:
+                g_lo[j] = 0.0
+                g_hi[j] = 0.0
+                found[n_found] = j
+                n_found += 1
+            else:
+                g_lo[j] = g0
+                active[n_act] = j
+                n_act += 1
+        # Coarse march: one step of every active ray per pass; rays leave on a hit or past z_bot.
+        for _ in range(n_max):
+            if n_act == 0:
+                break
+            keep = 0
+            for a in range(n_act):
+                j = active[a]
+                t = lo[j] + dt[j]
+                gk = _gap(z_map, t, ox, oy, oz, bx[j], by[j], bz[j])
+                if gk <= 0:
+                    hi[j] = t
+                    g_hi[j] = gk
+                    found[n_found] = j
+                    n_found += 1
+                elif t < t_end[j]:
+                    lo[j] = t
+                    g_lo[j] = gk
+                    active[keep] = j
+                    keep += 1
+            n_act = keep
+        for _ in range(6):  # bisection, then one secant step in the final bracket
+            for f in range(n_found):
+                j = found[f]
+                mid = 0.5 * (lo[j] + hi[j])
+                gm = _gap(z_map, mid, ox, oy, oz, bx[j], by[j], bz[j])
+                under = gm <= 0
+                hi[j] = mid if under else hi[j]
+                g_hi[j] = gm if under else g_hi[j]
+                lo[j] = lo[j] if under else mid
+                g_lo[j] = g_lo[j] if under else gm
+        for f in range(n_found):
+            j = found[f]
+            denom = g_lo[j] - g_hi[j]
+            frac = g_lo[j] / denom if denom > 0 else 0.5
+            t_hit[ray[j]] = lo[j] + min(max(frac, 0.0), 1.0) * (hi[j] - lo[j])
+
+
+@numba.njit(cache=True)
+def capsule_hits(t, dirs, v0, v1, u0, u1, origin, a, b, ab, ab2, o_ab, oa, qc, r, oc_a2, oc_b2):
+    """Lower ``t`` (h, w) to the capsule's first hit in pixels ``[v0:v1, u0:u1]`` of ``dirs``.
+
+    The capsule is segment ``a``-``b`` swept by radius ``r`` (m); the per-capsule scalars are
+    formed by the caller as numpy forms them: ``ab = b - a``, ``ab2 = ab.ab``, ``oa = o - a``,
+    ``o_ab = oa.ab``, ``qc = oa.oa - o_ab^2/ab2 - r^2`` and ``oc_{a,b}2 = |o - c|^2 - r^2`` for
+    the end caps. Infinite cylinder between the caps, then the two end spheres.
+    """
+    for v in range(v0, v1):
+        for u in range(u0, u1):
+            d0, d1, d2 = dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2]
+            dd = d0 * d0 + d1 * d1 + d2 * d2
+            best = np.inf
+            if ab2 > 0:
+                d_ab = dot3(d0, d1, d2, ab[0], ab[1], ab[2])
+                od = dot3(d0, d1, d2, oa[0], oa[1], oa[2])
+                qa = dd - d_ab * d_ab / ab2
+                qb = od - d_ab * o_ab / ab2
+                disc = qb * qb - qa * qc
+                if disc >= 0 and qa > 1e-15:
+                    tc = (-qb - math.sqrt(disc)) / qa
+                    s = (o_ab + tc * d_ab) / ab2
+                    if tc > 0 and s >= 0 and s <= 1:
+                        best = tc
+            for k in range(2):
+                c = a if k == 0 else b
+                occ2 = oc_a2 if k == 0 else oc_b2
+                qb = dot3(d0, d1, d2, origin[0] - c[0], origin[1] - c[1], origin[2] - c[2])
+                disc = qb * qb - dd * occ2
+                if disc >= 0:
+                    ts = (-qb - math.sqrt(disc)) / dd
+                    if ts > 0:
+                        best = min(best, ts)
+            if best < t[v, u]:
+                t[v, u] = best
+
+
+@numba.njit(cache=True)
+def box_hits(t, dirs, v0, v1, u0, u1, rot, lo_o, hi_o):
+    """Lower ``t`` (h, w) to an oriented box's first hit in pixels ``[v0:v1, u0:u1]`` of ``dirs``.
+
+    Slab method in the box's axes (the columns of ``rot``): ``lo_o = -h - o`` and ``hi_o = h - o``
+    with ``h`` the half extents and ``o`` the ray origin in box axes (m). NaN slabs (a ray in a
+    slab's plane) are ignored, as numpy's ``nanmax``/``nanmin`` ignore them.
+    """
+    for v in range(v0, v1):
+        for u in range(u0, u1):
+            t_near = np.nan
+            t_far = np.nan
+            for k in range(3):
+                dk = dot3(dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2], rot[0, k], rot[1, k], rot[2, k])
+                inv = 1.0 / dk if dk != 0 else math.copysign(np.inf, dk)
+                t1 = lo_o[k] * inv
+                t2 = hi_o[k] * inv
+                if np.isnan(t1) or np.isnan(t2):
+                    continue
+                near = min(t1, t2)
+                far = max(t1, t2)
+                if np.isnan(t_near) or near > t_near:
+                    t_near = near
+                if np.isnan(t_far) or far < t_far:
+                    t_far = far
+            if t_near <= t_far and t_far > 0:
+                hit = t_near if t_near > 0 else t_far
+                if hit < t[v, u]:
+                    t[v, u] = hit
+
+
+@numba.njit(cache=True)
+def seen_by_right(depth, depth_r, rays_cam, rot, pos, rot_r, pos_r, fx, fy, cx, cy, seen):
+    """Mark pixels whose point (left ``depth``, m) is also visible from the right camera.
+
+    Each point is taken to the box frame (``rot``, ``pos``), into the right camera (``rot_r``,
+    ``pos_r``) and projected (pinhole ``fx, fy, cx, cy``, px) to the nearest right pixel; it is
+    seen if the right depth ``depth_r`` there is valid and not clearly in front of it
+    (3 mm + 0.5 %). Writes ``seen`` (h, w) bool.
+    """
+    h, w = depth.shape
+    for v in range(h):
+        for u in range(w):
+            z = depth[v, u]
+            seen[v, u] = False
+            if not z > 0:
+                continue
+            c0 = rays_cam[v, u, 0] * z
+            c1 = rays_cam[v, u, 1] * z
+            c2 = rays_cam[v, u, 2] * z
+            b0 = dot3(c0, c1, c2, rot[0, 0], rot[0, 1], rot[0, 2]) + pos[0] - pos_r[0]
+            b1 = dot3(c0, c1, c2, rot[1, 0], rot[1, 1], rot[1, 2]) + pos[1] - pos_r[1]
+            b2 = dot3(c0, c1, c2, rot[2, 0], rot[2, 1], rot[2, 2]) + pos[2] - pos_r[2]
+            r0 = dot3(b0, b1, b2, rot_r[0, 0], rot_r[1, 0], rot_r[2, 0])
+            r1 = dot3(b0, b1, b2, rot_r[0, 1], rot_r[1, 1], rot_r[2, 1])
+            r2 = dot3(b0, b1, b2, rot_r[0, 2], rot_r[1, 2], rot_r[2, 2])
+            pu = fx * r0 / r2 + cx
+            pv = fy * r1 / r2 + cy
+            ui = int(np.rint(min(max(pu, -1.0), float(w))))
+            vi = int(np.rint(min(max(pv, -1.0), float(h))))
+            if 0 <= ui < w and 0 <= vi < h:
+                dr = depth_r[vi, ui]
+                seen[v, u] = dr > 0 and dr >= r2 * 0.995 - 3e-3
