@@ -11,7 +11,7 @@ pipeline builds from one depth frame, taken between iterations with the arm out 
 3. **median blur** (3 or 5 px, the sizes OpenCV supports for float images) against speckle;
 4. **deproject** every pixel with the intrinsics and the camera pose into the box frame, point by
    point (no floor homography, which would shift raised sand by parallax);
-5. **bin** the points onto the grid (mean height per cell);
+5. **bin** the points onto the grid (mean height per cell); steps 4-5 are one numba kernel;
 6. **fill** cells that received no point by inpainting the height map (same units).
 
 The grading profile is then ``HeightMap.profile_along_x(y, tool_width)``, averaged across the tool.
@@ -20,6 +20,7 @@ The grading profile is then ``HeightMap.profile_along_x(y, tool_width)``, averag
 from __future__ import annotations
 
 import cv2
+import numba
 import numpy as np
 
 from skillgrade.perception.camera_model import CameraIntrinsics, CameraPose
@@ -53,6 +54,26 @@ def inpaint_mm(values_m: np.ndarray, invalid: np.ndarray, radius_px: float = 3.0
     return out
 
 
+@numba.njit(cache=True)
+def _deproject_and_bin(depth, rays_box, position, origin_x, origin_y, cell, nx, ny, total, count):
+    """Add each pixel's box-frame point (``position + ray * depth``, m) to its grid cell: ``total``
+    sums the heights (m) and ``count`` the points of each cell (flat, row-major), in pixel order
+    (the sums of ``np.bincount``). Points off the grid or not finite are dropped."""
+    h, w = depth.shape
+    for v in range(h):
+        for u in range(w):
+            d = depth[v, u]
+            x = position[0] + rays_box[v, u, 0] * d
+            y = position[1] + rays_box[v, u, 1] * d
+            z = position[2] + rays_box[v, u, 2] * d
+            ix = np.floor((x - origin_x) / cell)
+            iy = np.floor((y - origin_y) / cell)
+            if 0 <= ix < nx and 0 <= iy < ny and np.isfinite(z):
+                k = int(iy) * nx + int(ix)
+                total[k] += z
+                count[k] += 1
+
+
 class DepthToHeightMap:
     """The depth-to-height-map pipeline for one camera.
 
@@ -79,7 +100,7 @@ class DepthToHeightMap:
         self.grid = grid
         self.median_px = median_px
         self.inpaint_radius_px = inpaint_radius_px
-        self._rays_box = intrinsics.pixel_rays() @ camera_pose.rotation.T  # camera-z scaled rays
+        self._rays_box = np.ascontiguousarray(intrinsics.pixel_rays() @ camera_pose.rotation.T)  # camera-z scaled
 
     def clean_depth(self, depth_m: np.ndarray) -> np.ndarray:
         """Steps 1-3: mask, inpaint, median blur; returns depth (m, float64)."""
@@ -95,20 +116,16 @@ class DepthToHeightMap:
             d = mm.astype(np.float64) / 1000.0
         return d
 
-    def points_box(self, depth_m: np.ndarray) -> np.ndarray:
-        """Step 4: box-frame points ``(h, w, 3)`` (m) of a cleaned depth image (m)."""
-        return self.camera_pose.position_m + self._rays_box * np.asarray(depth_m, float)[..., None]
-
-    def bin_points(self, points_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Step 5: mean height (m) and point count per grid cell; cells without points hold nan."""
+    def bin_depth(self, depth_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Steps 4-5: deproject a cleaned depth image (m) and bin its points; mean height (m) and
+        point count per grid cell, nan where no point fell."""
         g = self.grid
-        p = points_m.reshape(-1, 3)
-        ix = np.floor((p[:, 0] - g.origin_x_m) / g.cell_m).astype(np.int64)
-        iy = np.floor((p[:, 1] - g.origin_y_m) / g.cell_m).astype(np.int64)
-        ok = (ix >= 0) & (ix < g.nx) & (iy >= 0) & (iy < g.ny) & np.isfinite(p[:, 2])
-        flat = iy[ok] * g.nx + ix[ok]
-        count = np.bincount(flat, minlength=g.nx * g.ny).reshape(g.shape)
-        total = np.bincount(flat, weights=p[ok, 2], minlength=g.nx * g.ny).reshape(g.shape)
+        total = np.zeros(g.nx * g.ny)
+        count = np.zeros(g.nx * g.ny, dtype=np.int64)
+        _deproject_and_bin(np.ascontiguousarray(depth_m, dtype=float), self._rays_box,
+                           self.camera_pose.position_m, g.origin_x_m, g.origin_y_m, g.cell_m, g.nx,
+                           g.ny, total, count)
+        total, count = total.reshape(g.shape), count.reshape(g.shape)
         with np.errstate(invalid="ignore", divide="ignore"):
             z = np.where(count > 0, total / np.maximum(count, 1), np.nan)
         return z, count
@@ -116,7 +133,7 @@ class DepthToHeightMap:
     def process(self, depth_m: np.ndarray) -> HeightMap:
         """Depth frame (m, 0 = invalid) -> height map of the grid (m above the box floor)."""
         d = self.clean_depth(depth_m)
-        z, count = self.bin_points(self.points_box(d))
+        z, count = self.bin_depth(d)
         empty = count == 0
         if empty.all():
             raise ValueError("no depth point fell on the grid")

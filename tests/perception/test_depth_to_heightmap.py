@@ -65,3 +65,43 @@ def test_rejects_wrong_image_size():
     cam = DepthCamera()
     with pytest.raises(ValueError):
         DepthToHeightMap(cam.intrinsics, cam.pose, GRID).process(np.zeros((10, 10)))
+
+
+# ---------------------------------------------------------------- the kernel against the oracle
+from pathlib import Path  # noqa: E402
+
+from skillgrade.sim.camera import Capsule  # noqa: E402
+from tests.perception.reference.depth_ref import ReferenceDepthToHeightMap  # noqa: E402
+
+RECORDED = Path(__file__).parents[1] / "sim" / "data" / "camera" / "mid_pass_height_map.npz"
+ARM = [Capsule((0.30, 0.33, 0.14), (0.36, 0.33, 0.30), 0.035),
+       Capsule((0.36, 0.33, 0.30), (0.55, 0.40, 0.55), 0.045)]
+
+
+@pytest.mark.parametrize("occluders", [(), ARM], ids=["clear", "arm"])
+@pytest.mark.parametrize("noise", [CameraNoise(), CameraNoise.ideal()], ids=["noisy", "ideal"])
+def test_processing_equals_the_numpy_pipeline(noise, occluders):
+    # A frame of the recorded mid-pass surface (tests/sim/data/camera), and of the sine bed.
+    recorded = HeightMap(GRID, np.load(RECORDED)["z_m"].astype(float))
+    cam = DepthCamera(noise=noise, seed=4)
+    for surface in (recorded, SURFACE):
+        depth = cam.capture(surface, occluders)
+        new = DepthToHeightMap(cam.intrinsics, cam.pose, GRID)
+        ref = ReferenceDepthToHeightMap(cam.intrinsics, cam.pose, GRID)
+        cleaned = new.clean_depth(depth)
+        z, count = new.bin_depth(cleaned)
+        z_ref, count_ref = ref.bin_points(ref.points_box(cleaned))
+        np.testing.assert_array_equal(count, count_ref)
+        np.testing.assert_array_equal(z, z_ref)  # bit-identical: same sums in the same order
+        np.testing.assert_array_equal(new.process(depth).z_m, ref.process(depth).z_m)
+
+
+def test_the_binning_comparison_can_fail():
+    # Half a cell's shift of the grid moves points between cells: the equality above is sharp.
+    cam = DepthCamera(noise=CameraNoise.ideal())
+    cleaned = DepthToHeightMap(cam.intrinsics, cam.pose, GRID).clean_depth(cam.capture(SURFACE))
+    shifted = GridSpec(GRID.nx, GRID.ny, GRID.cell_m, GRID.origin_x_m + GRID.cell_m / 2, GRID.origin_y_m)
+    z, _ = DepthToHeightMap(cam.intrinsics, cam.pose, shifted).bin_depth(cleaned)
+    ref = ReferenceDepthToHeightMap(cam.intrinsics, cam.pose, GRID)
+    z_ref, _ = ref.bin_points(ref.points_box(cleaned))
+    assert not np.array_equal(z, z_ref)
