@@ -81,8 +81,29 @@ def _pair_flow_m(ha, hb, la, lb, drop, tol_m):
 
 
 @numba.njit(cache=True, inline="always")
-def _in_block(r, c, r0, r1, c0, c1):
-    return r0 <= r < r1 and c0 <= c < c1
+def _row_span(loose, h, fixed, masked, ra, rb, dc, c_from, c_to, step, drop, tol_m):
+    """The pairs ``(ra, c) & (rb, c + dc)`` for ``c`` in ``range(c_from, c_to, step)`` (``c_from``
+    of the sub-sweep's parity), but those with a ``fixed`` cell; whether any exchanged."""
+    moved = False
+    ca = c_from
+    while ca < c_to:
+        cb = ca + dc
+        if not (masked and (fixed[ra, ca] or fixed[rb, cb])):
+            t = _pair_flow_m(h[ra, ca], h[rb, cb], loose[ra, ca], loose[rb, cb], drop, tol_m)
+            if t != 0.0:
+                moved = True
+                loose[ra, ca] += t
+                loose[rb, cb] -= t
+                h[ra, ca] += t
+                h[rb, cb] -= t
+        ca += step
+    return moved
+
+
+@numba.njit(cache=True, inline="always")
+def _aligned(c, first, step):
+    """The first column >= ``c`` of the parity of ``first`` (step 2), or ``c`` (step 1)."""
+    return c + ((first - c) & 1) if step == 2 else c
 
 
 @numba.njit(
@@ -99,25 +120,22 @@ def _sweep(intact, loose, h, fixed, order, cell_m, tan_repose, tol_m, held_r0, h
     moved = False
     for code in order:
         g = _sub_sweep_geometry(code, ny, nx)
-        dr, dc = g[6], g[7]
+        step, dr, dc = g[5], g[6], g[7]
         drop = _repose_drop_m(code, cell_m, tan_repose)
         for ra in range(g[0], g[1], g[2]):
             rb = ra + dr
-            for ca in range(g[3], g[4], g[5]):
-                cb = ca + dc
-                if _in_block(ra, ca, held_r0, held_r1, held_c0, held_c1) or _in_block(
-                    rb, cb, held_r0, held_r1, held_c0, held_c1
-                ):
-                    continue
-                if masked and (fixed[ra, ca] or fixed[rb, cb]):
-                    continue
-                t = _pair_flow_m(h[ra, ca], h[rb, cb], loose[ra, ca], loose[rb, cb], drop, tol_m)
-                if t != 0.0:
-                    moved = True
-                    loose[ra, ca] += t
-                    loose[rb, cb] -= t
-                    h[ra, ca] += t
-                    h[rb, cb] -= t
+            # Pairs with a held cell (first cell held, or its partner) are one span of columns
+            # (|dc| <= 1): cut it out of the row.
+            a_held = held_r0 <= ra < held_r1 and held_c0 < held_c1
+            b_held = held_r0 <= rb < held_r1 and held_c0 < held_c1
+            skip0 = min(held_c0 if a_held else nx, held_c0 - dc if b_held else nx)
+            skip1 = max(held_c1 if a_held else 0, held_c1 - dc if b_held else 0)
+            if skip0 >= skip1:
+                skip0 = skip1 = g[4]
+            moved |= _row_span(loose, h, fixed, masked, ra, rb, dc, g[3], min(skip0, g[4]), step, drop, tol_m)
+            if skip1 < g[4]:
+                start = _aligned(max(skip1, g[3]), g[3], step)
+                moved |= _row_span(loose, h, fixed, masked, ra, rb, dc, start, g[4], step, drop, tol_m)
     return moved
 
 
@@ -432,19 +450,31 @@ def fail_intact(
 
 
 # ------------------------------------------------------------------------- relaxation to rest
-#: Edge (cells) of the tiles whose pairs the relaxation to rest skips while they are known at rest.
-_TILE = 8
-_ALL_CODES = 0xFF
+#: Tiles of 16 x 16 cells: the relaxation to rest skips the pairs of a tile known at rest (8x8 and
+#: 8x32 tiles ran as fast on the bench pass: the exchanges, not the evaluations, take the time).
+_ROW_SHIFT = _COL_SHIFT = 4
+_TILE_ROWS, _TILE_COLS = 1 << _ROW_SHIFT, 1 << _COL_SHIFT
+_COL_MASK = _TILE_COLS - 1
+_ALL_CODES = 0xFF  # every sub-sweep's bit
 
 
 @numba.njit(cache=True, inline="always")
-def _disturb(dirty, r, c):
+def _disturb(dirty, r, c, nx):
     """Cell ``(r, c)`` changed: every pair it is in may exchange again. A pair belongs to the tile
-    of its first cell, which is the cell or its neighbour left, above or diagonally above."""
-    nty, ntx = dirty.shape
-    for tr in range(max(r - 1, 0) // _TILE, min(r // _TILE, nty - 1) + 1):
-        for tc in range(max(c - 1, 0) // _TILE, min((c + 1) // _TILE, ntx - 1) + 1):
-            dirty[tr, tc] = _ALL_CODES
+    of its first cell, which is the cell itself or its neighbour left (same row), above, or
+    diagonally above."""
+    tr, tc = r >> _ROW_SHIFT, c >> _COL_SHIFT
+    left = c > 0 and c & _COL_MASK == 0
+    dirty[tr, tc] = _ALL_CODES
+    if left:
+        dirty[tr, tc - 1] = _ALL_CODES
+    if r > 0:
+        tu = (r - 1) >> _ROW_SHIFT
+        dirty[tu, tc] = _ALL_CODES
+        if left:
+            dirty[tu, tc - 1] = _ALL_CODES
+        if c + 1 < nx and c & _COL_MASK == _COL_MASK:
+            dirty[tu, tc + 1] = _ALL_CODES
 
 
 @numba.njit(
@@ -458,16 +488,17 @@ def _rest_sweep(intact, loose, h, dirty, stamp, touched, before, order, sweep, w
     """One sweep of loose flow on the window ``win = [r0, r1, c0, c1]`` of the whole arrays, exactly
     as :func:`relax_loose_sweep` on that window, skipping the tiles known at rest.
 
-    Invariants between sweeps: ``h`` is ``intact + loose`` (m); a tile's bit ``code`` in ``dirty``
-    (the sub-sweep of the whole arrays, ``direction*2 + parity``)
-    is clear only if every pair of that sub-sweep in the tile was evaluated on the current values
-    and did not exchange (so evaluating it again is a no-op). ``stamp``, ``touched``, ``before``:
+    Invariants between sweeps: ``h`` is ``intact + loose`` (m); a tile's bit ``direction*2 + parity``
+    in ``dirty`` (parity of the whole arrays) is clear only if every pair of that sub-sweep in the
+    tile was evaluated on the current values and did not exchange (so evaluating it again is a
+    no-op). ``stamp``, ``touched``, ``before``:
     the cells this sweep changed (first change: its number) and their loose layer before (m).
     Writes the bounding box of the cells whose loose layer changed to ``changed``; returns how many.
     """
     ny, nx = loose.shape
     wr0, wr1, wc0, wc1 = win[0], win[1], win[2], win[3]
     n_touched = 0
+    run_start, run_stop = np.empty(dirty.shape[1], np.int64), np.empty(dirty.shape[1], np.int64)
     for code in order:
         # The parities are the window's: as pairs of the whole arrays, the sub-sweep is the one
         # whose first cells have the parity shifted by the window's origin.
@@ -481,41 +512,59 @@ def _rest_sweep(intact, loose, h, dirty, stamp, touched, before, order, sweep, w
         # Pair starts inside the window with their partner inside it too.
         lo_r, hi_r = wr0, wr1 - dr
         lo_c, hi_c = max(wc0, wc0 - dc), min(wc1, wc1 - dc)
-        for tr in range(wr0 // _TILE, (wr1 - 1) // _TILE + 1):
-            t_r0, t_r1 = tr * _TILE, min(tr * _TILE + _TILE, ny)
-            for tc in range(wc0 // _TILE, (wc1 - 1) // _TILE + 1):
+        for tr in range(wr0 >> _ROW_SHIFT, ((wr1 - 1) >> _ROW_SHIFT) + 1):
+            # The tile row's pair starts (with a partner in the arrays) and those the window holds.
+            ra0, ra1 = max(tr * _TILE_ROWS, g[0]), min(tr * _TILE_ROWS + _TILE_ROWS, g[1])
+            ea0, ea1 = max(ra0, lo_r), min(ra1, hi_r)
+            rows_held = ea0 <= ra0 and ea1 >= ra1
+            # Columns of the dirty tiles of the row, merged into runs; a tile whose pairs the window
+            # holds all is clean once they are evaluated (an exchange dirties it again).
+            n_runs = 0
+            for tc in range(wc0 >> _COL_SHIFT, ((wc1 - 1) >> _COL_SHIFT) + 1):
                 if not dirty[tr, tc] & bit:
                     continue
-                t_c0, t_c1 = tc * _TILE, min(tc * _TILE + _TILE, nx)
-                # The tile's pairs (those with a partner in the array) and those the window holds.
-                ra0, ra1 = max(t_r0, g[0]), min(t_r1, g[1])
-                ca0, ca1 = max(t_c0, g[3]), min(t_c1, g[4])
-                ea0, ea1 = max(ra0, lo_r), min(ra1, hi_r)
+                ca0, ca1 = max(tc * _TILE_COLS, g[3]), min(tc * _TILE_COLS + _TILE_COLS, g[4])
                 eb0, eb1 = max(ca0, lo_c), min(ca1, hi_c)
-                complete = (ea0 <= ra0 and ea1 >= ra1 and eb0 <= ca0 and eb1 >= ca1) or ra0 >= ra1 or ca0 >= ca1
-                if complete:
+                if ra0 >= ra1 or ca0 >= ca1 or (rows_held and eb0 <= ca0 and eb1 >= ca1):
                     dirty[tr, tc] &= ~bit
-                # First pair start of the sub-sweep's parity in the tile.
-                r_first = ea0 + (g[0] - ea0) % g[2]
-                c_first = eb0 + (g[3] - eb0) % g[5]
-                for ra in range(r_first, ea1, g[2]):
-                    rb = ra + dr
-                    for ca in range(c_first, eb1, g[5]):
+                if eb0 >= eb1:
+                    continue
+                if n_runs > 0 and run_stop[n_runs - 1] == eb0:
+                    run_stop[n_runs - 1] = eb1
+                else:
+                    run_start[n_runs], run_stop[n_runs] = eb0, eb1
+                    n_runs += 1
+            if n_runs == 0:
+                continue
+            ra = _aligned(ea0, g[0], g[2])
+            while ra < ea1:
+                rb = ra + dr
+                for j in range(n_runs):
+                    ca = _aligned(run_start[j], g[3], g[5])
+                    while ca < run_stop[j]:
                         cb = ca + dc
                         t = _pair_flow_m(h[ra, ca], h[rb, cb], loose[ra, ca], loose[rb, cb], drop, tol_m)
-                        if t == 0.0:
-                            continue
-                        for r, c in ((ra, ca), (rb, cb)):
-                            if stamp[r, c] != sweep:
-                                stamp[r, c] = sweep
-                                touched[n_touched] = r * nx + c
-                                before[n_touched] = loose[r, c]
+                        if t != 0.0:
+                            # Written out rather than a helper: a call taking these arrays costs
+                            # reference counting, which tripled the sweep's time.
+                            if stamp[ra, ca] != sweep:
+                                stamp[ra, ca] = sweep
+                                touched[n_touched] = ra * nx + ca
+                                before[n_touched] = loose[ra, ca]
                                 n_touched += 1
-                            _disturb(dirty, r, c)
-                        loose[ra, ca] += t
-                        loose[rb, cb] -= t
-                        h[ra, ca] += t
-                        h[rb, cb] -= t
+                            if stamp[rb, cb] != sweep:
+                                stamp[rb, cb] = sweep
+                                touched[n_touched] = rb * nx + cb
+                                before[n_touched] = loose[rb, cb]
+                                n_touched += 1
+                            _disturb(dirty, ra, ca, nx)
+                            _disturb(dirty, rb, cb, nx)
+                            loose[ra, ca] += t
+                            loose[rb, cb] -= t
+                            h[ra, ca] += t
+                            h[rb, cb] -= t
+                        ca += g[5]
+                ra += g[2]
     # The next sweep starts from intact + loose, which may differ in the last bit from the surface
     # kept in step above: where it does, the pairs were evaluated on other values.
     changed[:] = (ny, -1, nx, -1)
@@ -525,7 +574,7 @@ def _rest_sweep(intact, loose, h, dirty, stamp, touched, before, order, sweep, w
         fresh = intact[r, c] + loose[r, c]
         if fresh != h[r, c]:
             h[r, c] = fresh
-            _disturb(dirty, r, c)
+            _disturb(dirty, r, c, nx)
         if loose[r, c] != before[k]:
             n_changed += 1
             changed[0], changed[1] = min(changed[0], r), max(changed[1], r + 1)
@@ -541,7 +590,7 @@ def _refresh_failed(intact, loose, h, dirty, converted, r0, c0):
         for c in range(converted.shape[1]):
             if converted[r, c] > 0:
                 h[r0 + r, c0 + c] = intact[r0 + r, c0 + c] + loose[r0 + r, c0 + c]
-                _disturb(dirty, r0 + r, c0 + c)
+                _disturb(dirty, r0 + r, c0 + c, intact.shape[1])
 
 
 def _changed_box(mask: np.ndarray, at: tuple[int, int, int, int]) -> tuple[int, int, int, int] | None:
@@ -604,9 +653,10 @@ def relax_to_rest(
         return _changed_box(conv > 0, b)
 
     if r0 >= r1 or c0 >= c1:
+        order()  # one sweep of nothing, as the generator's callers expect
         return 1
     h = intact + loose
-    dirty = np.full((-(-ny // _TILE), -(-nx // _TILE)), _ALL_CODES, dtype=np.uint8)
+    dirty = np.full((-(-ny // _TILE_ROWS), -(-nx // _TILE_COLS)), _ALL_CODES, dtype=np.uint8)
     stamp = np.zeros((ny, nx), dtype=np.int64)
     touched, before = np.empty(ny * nx, dtype=np.int64), np.empty(ny * nx)
     win, changed_at = np.empty(4, dtype=np.int64), np.empty(4, dtype=np.int64)
