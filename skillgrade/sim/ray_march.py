@@ -150,6 +150,47 @@ def ray_levels(dirs, oz, mx0, my0, cell_m, nx, ny, z_top, z_bot, levels):
     return top
 
 
+@numba.njit(cache=True, inline="always")
+def _cleared_steps(bounds, ox, oy, oz, bx, by, bz, lo, dt, t_end, inv_step, inv_cells, k_left, nx, ny):
+    """March steps from ``lo`` that the dilated bounds prove to stay above the surface.
+
+    A bilinear sample never exceeds its largest tap, and every tap of the samples within the next
+    ``k`` steps lies within ``k / inv_cells + 2`` cells of the cell under ``lo``; if the ray is still
+    above ``bounds[L]`` there after ``k`` steps (the ray only descends), those ``k`` gaps are
+    positive and need not be sampled. Returns ``(k, t_k, past)``: the steps cleared (0 if fewer
+    than 2), the ray parameter after them (the same additions as single steps) and whether the
+    ray passed ``t_end`` on the way (it then leaves the march, as it would have step by step).
+    """
+    if k_left < 2:
+        return 0, lo, False
+    cx = min(max(int(math.floor(ox + lo * bx)), 0), nx - 1)
+    cy = min(max(int(math.floor(oy + lo * by)), 0), ny - 1)
+    room = (oz + lo * bz - np.float64(bounds[0, cy, cx])) * inv_step  # steps above the tightest bound
+    if room < 3.0:
+        return 0, lo, False  # near the surface (the usual case): looser bounds clear even less
+    a_lo = oz + lo * bz
+    best = 0
+    bound = 0.0
+    for level in range(bounds.shape[0]):
+        reach = ((4 << level) - 2.5) * inv_cells  # steps whose taps stay within the window
+        k_reach = k_left if reach >= k_left else int(reach)
+        b = np.float64(bounds[level, cy, cx])
+        k = min(k_reach, int((a_lo - b) * inv_step) - 1, k_left)
+        if k > best:
+            best = k
+            bound = b
+    if best < 2:
+        return 0, lo, False
+    t = lo
+    past = False
+    for _ in range(best):
+        t = t + dt
+        past = past or not t < t_end
+    if not oz + t * bz > bound:
+        return 0, lo, False
+    return best, t, past
+
+
 _CHUNK = 2048  # rays marched together: their sample chains overlap in the CPU (cache-sized work arrays)
 
 
@@ -182,6 +223,10 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
     g_hi = np.empty(_CHUNK)
     active = np.empty(_CHUNK, dtype=np.int64)
     found = np.empty(_CHUNK, dtype=np.int64)
+    steps = np.empty(_CHUNK, dtype=np.int64)
+    inv_cells = np.empty(_CHUNK)  # march steps per cell of horizontal travel
+    inv_step = 1.0 / step_m
+    g_known = np.empty(_CHUNK, dtype=np.bool_)
     t_hit[:] = np.inf
     i = 0
     n = dirs.shape[0]
@@ -211,6 +256,7 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
             z_start = min(max(z_up, z_bot) + 1e-3, z_top)
             t0 = (z_start - oz) * inv
             dt[j] = -step_m * inv
+            inv_cells[j] = 1.0 / max(dt[j] * max(abs(bx[j]), abs(by[j])), 1e-12)
             lo[j] = t0
             hi[j] = t0
             g0 = _gap(z_map, t0, ox, oy, oz, bx[j], by[j], bz[j])
@@ -223,23 +269,40 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
                 g_lo[j] = g0
                 active[n_act] = j
                 n_act += 1
-        # Coarse march: one step of every active ray per pass; rays leave on a hit or past z_bot.
-        for _ in range(n_max):
-            if n_act == 0:
-                break
+        # Coarse march: every active ray advances per pass, by steps its surface bound clears or
+        # by one sampled step; rays leave on a hit, past z_bot or after n_max steps.
+        for j in range(m):
+            steps[j] = 0
+            g_known[j] = True
+        while n_act > 0:
             keep = 0
             for a in range(n_act):
                 j = active[a]
+                k, t_k, past = _cleared_steps(bounds, ox, oy, oz, bx[j], by[j], bz[j], lo[j], dt[j],
+                                              t_end[j], inv_step, inv_cells[j], n_max - steps[j], nx, ny)
+                if k > 0:
+                    if not past:
+                        lo[j] = t_k
+                        g_known[j] = False
+                        steps[j] += k
+                        if steps[j] < n_max:
+                            active[keep] = j
+                            keep += 1
+                    continue
                 t = lo[j] + dt[j]
+                steps[j] += 1
                 gk = _gap(z_map, t, ox, oy, oz, bx[j], by[j], bz[j])
                 if gk <= 0:
+                    if not g_known[j]:  # the bracket's upper end was skipped: sample it now
+                        g_lo[j] = _gap(z_map, lo[j], ox, oy, oz, bx[j], by[j], bz[j])
                     hi[j] = t
                     g_hi[j] = gk
                     found[n_found] = j
                     n_found += 1
-                elif t < t_end[j]:
+                elif t < t_end[j] and steps[j] < n_max:
                     lo[j] = t
                     g_lo[j] = gk
+                    g_known[j] = True
                     active[keep] = j
                     keep += 1
             n_act = keep
