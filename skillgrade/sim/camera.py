@@ -229,14 +229,16 @@ class DepthCamera:
         v1 = min(int(math.ceil(v.max())) + 2, intr.height_px)
         return v0, v1, u0, u1
 
-    def _surface_hit(self, hm: HeightMap, origin: np.ndarray, dirs: np.ndarray) -> np.ndarray:
+    def _surface_hit(self, hm: HeightMap, origin: np.ndarray, dirs: np.ndarray,
+                     bracket: np.ndarray | None = None) -> np.ndarray:
         """Ray parameter (= camera depth, m) of each pixel's first surface crossing; inf if none.
 
         Each ray starts just above an upper bound of the surface along its own path (the height map
         dilated by the ray's horizontal travel over the height range, in radii of 4, 8, 16, ...
         cells, the tightest that covers it), so over the mostly smooth bed it brackets the crossing
         within a step or two. The bracket is then refined by bisection and a final secant step
-        (:func:`skillgrade.sim.ray_march.march_rays`).
+        (:func:`skillgrade.sim.ray_march.march_rays`), unless ``bracket`` (``(h * w, 4)``) is given
+        to receive the coarse brackets instead (the crossing is then -1 where one is bracketed).
         """
         g = hm.grid
         z_map = np.ascontiguousarray(hm.z_m, dtype=np.float32)
@@ -258,8 +260,10 @@ class DepthCamera:
             k = 2 * (4 << level) + 1
             cv2.dilate(z_map, np.ones((k, k), np.uint8), dst=bounds[level], borderType=cv2.BORDER_REPLICATE)
         n_max = int(math.ceil((z_top - z_bot) / self.march_step_m)) + 1
+        refine = bracket is None
         ray_march.march_rays(z_map, bounds, levels, d, np.asarray(origin, float), mx0, my0, g.cell_m,
-                             z_top, z_bot, self.march_step_m, n_max, t_hit)
+                             z_top, z_bot, self.march_step_m, n_max, t_hit, refine,
+                             np.empty((0, 4)) if refine else bracket)
         return t_hit.reshape(dirs.shape[:-1])
 
     # -------------------------------------------------------------- capture
@@ -289,12 +293,27 @@ class DepthCamera:
     def _seen_by_right(
         self, depth: np.ndarray, hm: HeightMap, occluders: Sequence[Occluder]
     ) -> np.ndarray:
-        """True where the point seen in the (left) image is also visible from the right camera."""
+        """True where the point seen in the (left) image is also visible from the right camera.
+
+        The right view is marched to coarse brackets only; a crossing is refined where its bracket
+        cannot decide the visibility test (:func:`skillgrade.sim.ray_march.seen_by_right`).
+        """
         right = self.pose.shifted(np.array([self.baseline_m, 0.0, 0.0]))
-        depth_r = self.render(hm, occluders, right)
+        dirs = self._box_rays(right)
+        bracket = np.empty((depth.size, 4))
+        t_surf = self._surface_hit(hm, right.position_m, dirs, bracket).reshape(-1)
+        t_occ = np.full(depth.shape, np.inf)
+        for occ in occluders:
+            v0, v1, u0, u1 = self._pixel_bounds(occ, right)
+            if v1 > v0 and u1 > u0:
+                occ.lower_hits(t_occ, right.position_m, dirs, (v0, v1, u0, u1))
+        g = hm.grid
         intr = self.intrinsics
         seen = np.empty(depth.shape, dtype=bool)
-        ray_march.seen_by_right(depth, depth_r, self._rays_cam, self.pose.rotation, self.pose.position_m,
-                                right.rotation, right.position_m, intr.fx_px, intr.fy_px, intr.cx_px,
-                                intr.cy_px, seen)
+        ray_march.seen_by_right(
+            depth, self._rays_cam, self.pose.rotation, self.pose.position_m, right.rotation,
+            right.position_m, intr.fx_px, intr.fy_px, intr.cx_px, intr.cy_px, t_surf, t_occ.reshape(-1),
+            np.ascontiguousarray(hm.z_m, dtype=np.float32), bracket, dirs.reshape(-1, 3),
+            (right.position_m[0] - g.origin_x_m) / g.cell_m - 0.5,
+            (right.position_m[1] - g.origin_y_m) / g.cell_m - 0.5, g.cell_m, seen)
         return seen

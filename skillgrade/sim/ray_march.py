@@ -196,7 +196,7 @@ _CHUNK = 2048  # rays marched together: their sample chains overlap in the CPU (
 
 @numba.njit(cache=True)
 def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_bot, step_m, n_max,
-               t_hit):
+               t_hit, refine, bracket):
     """Ray parameter (= camera depth, m) of each ray's first crossing of the surface; inf if none.
 
     ``z_map`` (ny, nx) float32 heights (m); ``bounds[L]`` the map dilated by ``4 * 2**L`` cells
@@ -204,6 +204,8 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
     1 mm above its bound sampled at its mid-height point (clamped onto the grid), marches down in
     vertical steps of ``step_m`` (at most ``n_max``) until it is below the surface or past
     ``z_bot``, and refines the bracket by 6 bisections and one secant step. Writes ``t_hit`` (n,).
+    Without ``refine`` it stops at the coarse brackets: ``t_hit`` is then -1 where a crossing was
+    bracketed, and ``bracket[i]`` (n, 4) holds ``lo, hi, g_lo, g_hi`` for :func:`refine_ray`.
 
     Rays go in chunks, phase by phase (start, march, bisection): within a phase the rays'
     computations are independent, so their memory and branch latencies overlap instead of adding
@@ -306,21 +308,53 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
                     active[keep] = j
                     keep += 1
             n_act = keep
-        for _ in range(6):  # bisection, then one secant step in the final bracket
+        if not refine:  # leave the brackets to the caller (see refine_ray)
             for f in range(n_found):
                 j = found[f]
-                mid = 0.5 * (lo[j] + hi[j])
-                gm = _gap(z_map, mid, ox, oy, oz, bx[j], by[j], bz[j])
-                under = gm <= 0
-                hi[j] = mid if under else hi[j]
-                g_hi[j] = gm if under else g_hi[j]
-                lo[j] = lo[j] if under else mid
-                g_lo[j] = g_lo[j] if under else gm
+                r = ray[j]
+                t_hit[r] = -1.0
+                bracket[r, 0], bracket[r, 1], bracket[r, 2], bracket[r, 3] = lo[j], hi[j], g_lo[j], g_hi[j]
+            continue
+        for _ in range(_BISECTIONS):
+            for f in range(n_found):
+                j = found[f]
+                lo[j], hi[j], g_lo[j], g_hi[j] = _bisect(z_map, lo[j], hi[j], g_lo[j], g_hi[j],
+                                                         ox, oy, oz, bx[j], by[j], bz[j])
         for f in range(n_found):
             j = found[f]
-            denom = g_lo[j] - g_hi[j]
-            frac = g_lo[j] / denom if denom > 0 else 0.5
-            t_hit[ray[j]] = lo[j] + min(max(frac, 0.0), 1.0) * (hi[j] - lo[j])
+            t_hit[ray[j]] = _secant(lo[j], hi[j], g_lo[j], g_hi[j])
+
+
+_BISECTIONS = 6  # then one secant step in the final bracket
+
+
+@numba.njit(cache=True, inline="always")
+def _bisect(z_map, lo, hi, g_lo, g_hi, ox, oy, oz, bx, by, bz):
+    """One bisection of the bracket ``[lo, hi]`` (gaps ``g_lo > 0 >= g_hi``)."""
+    mid = 0.5 * (lo + hi)
+    gm = _gap(z_map, mid, ox, oy, oz, bx, by, bz)
+    under = gm <= 0
+    return (lo if under else mid), (mid if under else hi), (g_lo if under else gm), (gm if under else g_hi)
+
+
+@numba.njit(cache=True, inline="always")
+def _secant(lo, hi, g_lo, g_hi):
+    """The secant crossing in the final bracket (its middle if the gaps do not decrease)."""
+    denom = g_lo - g_hi
+    frac = g_lo / denom if denom > 0 else 0.5
+    return lo + min(max(frac, 0.0), 1.0) * (hi - lo)
+
+
+@numba.njit(cache=True)
+def refine_ray(z_map, bracket, dirs, i, mx0, my0, oz, cell_m):
+    """The crossing (m) of ray ``i`` from the coarse bracket :func:`march_rays` left for it."""
+    lo, hi, g_lo, g_hi = bracket[i, 0], bracket[i, 1], bracket[i, 2], bracket[i, 3]
+    bx = dirs[i, 0] / cell_m
+    by = dirs[i, 1] / cell_m
+    bz = dirs[i, 2]
+    for _ in range(_BISECTIONS):
+        lo, hi, g_lo, g_hi = _bisect(z_map, lo, hi, g_lo, g_hi, mx0, my0, oz, bx, by, bz)
+    return _secant(lo, hi, g_lo, g_hi)
 
 
 @numba.njit(cache=True)
@@ -393,13 +427,17 @@ def box_hits(t, dirs, v0, v1, u0, u1, rot, lo_o, hi_o):
 
 
 @numba.njit(cache=True)
-def seen_by_right(depth, depth_r, rays_cam, rot, pos, rot_r, pos_r, fx, fy, cx, cy, seen):
+def seen_by_right(depth, rays_cam, rot, pos, rot_r, pos_r, fx, fy, cx, cy, t_surf_r, t_occ_r,
+                  z_map, bracket_r, dirs_r, mx0_r, my0_r, cell_m, seen):
     """Mark pixels whose point (left ``depth``, m) is also visible from the right camera.
 
     Each point is taken to the box frame (``rot``, ``pos``), into the right camera (``rot_r``,
     ``pos_r``) and projected (pinhole ``fx, fy, cx, cy``, px) to the nearest right pixel; it is
-    seen if the right depth ``depth_r`` there is valid and not clearly in front of it
-    (3 mm + 0.5 %). Writes ``seen`` (h, w) bool.
+    seen if the right depth there is valid and not clearly in front of it (3 mm + 0.5 %). The
+    right depth is ``min(t_surf_r, t_occ_r)`` (flat, m; inf = nothing), where the surface's
+    crossing is only refined (:func:`refine_ray`, in place) if its coarse bracket (``t_surf_r``
+    -1) straddles the threshold: elsewhere the bracket decides, so the mask is exact.
+    Writes ``seen`` (h, w) bool.
     """
     h, w = depth.shape
     for v in range(h):
@@ -421,6 +459,19 @@ def seen_by_right(depth, depth_r, rays_cam, rot, pos, rot_r, pos_r, fx, fy, cx, 
             pv = fy * r1 / r2 + cy
             ui = int(np.rint(min(max(pu, -1.0), float(w))))
             vi = int(np.rint(min(max(pv, -1.0), float(h))))
-            if 0 <= ui < w and 0 <= vi < h:
-                dr = depth_r[vi, ui]
-                seen[v, u] = dr > 0 and dr >= r2 * 0.995 - 3e-3
+            if not (0 <= ui < w and 0 <= vi < h):
+                continue
+            k = vi * w + ui
+            limit = r2 * 0.995 - 3e-3
+            t_occ = t_occ_r[k]
+            if t_surf_r[k] == -1.0:
+                lo, hi = bracket_r[k, 0], bracket_r[k, 1]
+                slack = 1e-12 * hi  # the secant point lies in the bracket up to round-off
+                if min(lo - slack, t_occ) >= limit:
+                    seen[v, u] = True
+                    continue
+                if min(hi + slack, t_occ) < limit:
+                    continue
+                t_surf_r[k] = refine_ray(z_map, bracket_r, dirs_r, k, mx0_r, my0_r, pos_r[2], cell_m)
+            dr = min(t_surf_r[k], t_occ)
+            seen[v, u] = np.isfinite(dr) and dr > 0 and dr >= limit
