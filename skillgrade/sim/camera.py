@@ -4,10 +4,11 @@ The paper measures the sand with a Roboception rc_visard 160 about 1 m above the
 
 1. **Render** the true depth of the height map (and of any occluders: the tool and arm as simple
    capsules and boxes) by marching each pixel's ray down through the height field (bilinear
-   surface, ``cv2.remap``) and refining the crossing by bisection. Each ray starts just above an
-   upper bound of the surface along its own path (the map dilated by that ray's horizontal travel
-   over the height range), so on a smooth bed it crosses within a step or two; occluders are only
-   tested in the pixels of their projected bounding box.
+   surface, sampled exactly as ``cv2.remap`` samples it) and refining the crossing by bisection.
+   Each ray starts just above an upper bound of the surface along its own path (the map dilated
+   by that ray's horizontal travel over the height range), so on a smooth bed it crosses within a
+   step or two; occluders are only tested in the pixels of their projected bounding box. The
+   loops are numba kernels (:mod:`skillgrade.sim.ray_march`).
 2. **Stereo occlusion**: points the right camera (baseline 160 mm along the image x axis) cannot see
    are invalid, which leaves the occlusion bands beside steps and the tool's shadow.
 3. **Matching-window blur**: block matching averages disparity over its window (5-7 px).
