@@ -56,7 +56,7 @@ def _fma64(typingctx, a, b, c):
 _OUTSIDE = np.float32(-1e3)  # surface height off the map (m): no ray meets it
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def dot3(x0: float, x1: float, x2: float, y0: float, y1: float, y2: float) -> float:
     """``x . y`` as numpy's matmul forms it for an inner size of 3 (product, then two FMAs)."""
     return _fma64(x2, y2, _fma64(x1, y1, x0 * y0))
@@ -94,14 +94,14 @@ def sample_bilinear(img, mx, my, outside):
     return _fma32(sy, v1 - v0, v0)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _gap(z_map, t, ox, oy, oz, bx, by, bz):
     """Height (m) of the ray point at parameter ``t`` above the surface below it."""
     z = sample_bilinear(z_map, np.float32(ox + t * bx), np.float32(oy + t * by), _OUTSIDE)
     return oz + t * bz - np.float64(z)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _level(travel):
     """Smallest level ``L`` whose radius ``4 * 2**L`` (cells) is at least ``travel`` (cells)."""
     level = 0
@@ -150,12 +150,53 @@ def ray_levels(dirs, oz, mx0, my0, cell_m, nx, ny, z_top, z_bot, levels):
     return top
 
 
+@numba.njit(cache=True)
+def _cleared_steps(bounds, ox, oy, oz, bx, by, bz, lo, dt, t_end, inv_step, inv_cells, k_left, nx, ny):
+    """March steps from ``lo`` that the dilated bounds prove to stay above the surface.
+
+    A bilinear sample never exceeds its largest tap, and every tap of the samples within the next
+    ``k`` steps lies within ``k / inv_cells + 2`` cells of the cell under ``lo``; if the ray is still
+    above ``bounds[L]`` there after ``k`` steps (the ray only descends), those ``k`` gaps are
+    positive and need not be sampled. Returns ``(k, t_k, past)``: the steps cleared (0 if fewer
+    than 2), the ray parameter after them (the same additions as single steps) and whether the
+    ray passed ``t_end`` on the way (it then leaves the march, as it would have step by step).
+    """
+    if k_left < 2:
+        return 0, lo, False
+    cx = min(max(int(math.floor(ox + lo * bx)), 0), nx - 1)
+    cy = min(max(int(math.floor(oy + lo * by)), 0), ny - 1)
+    room = (oz + lo * bz - np.float64(bounds[0, cy, cx])) * inv_step  # steps above the tightest bound
+    if room < 3.0:
+        return 0, lo, False  # near the surface (the usual case): looser bounds clear even less
+    a_lo = oz + lo * bz
+    best = 0
+    bound = 0.0
+    for level in range(bounds.shape[0]):
+        reach = ((4 << level) - 2.5) * inv_cells  # steps whose taps stay within the window
+        k_reach = k_left if reach >= k_left else int(reach)
+        b = np.float64(bounds[level, cy, cx])
+        k = min(k_reach, int((a_lo - b) * inv_step) - 1, k_left)
+        if k > best:
+            best = k
+            bound = b
+    if best < 2:
+        return 0, lo, False
+    t = lo
+    past = False
+    for _ in range(best):
+        t = t + dt
+        past = past or not t < t_end
+    if not oz + t * bz > bound:
+        return 0, lo, False
+    return best, t, past
+
+
 _CHUNK = 2048  # rays marched together: their sample chains overlap in the CPU (cache-sized work arrays)
 
 
 @numba.njit(cache=True)
 def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_bot, step_m, n_max,
-               t_hit):
+               t_hit, refine, bracket):
     """Ray parameter (= camera depth, m) of each ray's first crossing of the surface; inf if none.
 
     ``z_map`` (ny, nx) float32 heights (m); ``bounds[L]`` the map dilated by ``4 * 2**L`` cells
@@ -163,6 +204,8 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
     1 mm above its bound sampled at its mid-height point (clamped onto the grid), marches down in
     vertical steps of ``step_m`` (at most ``n_max``) until it is below the surface or past
     ``z_bot``, and refines the bracket by 6 bisections and one secant step. Writes ``t_hit`` (n,).
+    Without ``refine`` it stops at the coarse brackets: ``t_hit`` is then -1 where a crossing was
+    bracketed, and ``bracket[i]`` (n, 4) holds ``lo, hi, g_lo, g_hi`` for :func:`refine_ray`.
 
     Rays go in chunks, phase by phase (start, march, bisection): within a phase the rays'
     computations are independent, so their memory and branch latencies overlap instead of adding
@@ -182,6 +225,10 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
     g_hi = np.empty(_CHUNK)
     active = np.empty(_CHUNK, dtype=np.int64)
     found = np.empty(_CHUNK, dtype=np.int64)
+    steps = np.empty(_CHUNK, dtype=np.int64)
+    inv_cells = np.empty(_CHUNK)  # march steps per cell of horizontal travel
+    inv_step = 1.0 / step_m
+    g_known = np.empty(_CHUNK, dtype=np.bool_)
     t_hit[:] = np.inf
     i = 0
     n = dirs.shape[0]
@@ -211,6 +258,7 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
             z_start = min(max(z_up, z_bot) + 1e-3, z_top)
             t0 = (z_start - oz) * inv
             dt[j] = -step_m * inv
+            inv_cells[j] = 1.0 / max(dt[j] * max(abs(bx[j]), abs(by[j])), 1e-12)
             lo[j] = t0
             hi[j] = t0
             g0 = _gap(z_map, t0, ox, oy, oz, bx[j], by[j], bz[j])
@@ -223,41 +271,90 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
                 g_lo[j] = g0
                 active[n_act] = j
                 n_act += 1
-        # Coarse march: one step of every active ray per pass; rays leave on a hit or past z_bot.
-        for _ in range(n_max):
-            if n_act == 0:
-                break
+        # Coarse march: every active ray advances per pass, by steps its surface bound clears or
+        # by one sampled step; rays leave on a hit, past z_bot or after n_max steps.
+        for j in range(m):
+            steps[j] = 0
+            g_known[j] = True
+        while n_act > 0:
             keep = 0
             for a in range(n_act):
                 j = active[a]
+                k, t_k, past = _cleared_steps(bounds, ox, oy, oz, bx[j], by[j], bz[j], lo[j], dt[j],
+                                              t_end[j], inv_step, inv_cells[j], n_max - steps[j], nx, ny)
+                if k > 0:
+                    if not past:
+                        lo[j] = t_k
+                        g_known[j] = False
+                        steps[j] += k
+                        if steps[j] < n_max:
+                            active[keep] = j
+                            keep += 1
+                    continue
                 t = lo[j] + dt[j]
+                steps[j] += 1
                 gk = _gap(z_map, t, ox, oy, oz, bx[j], by[j], bz[j])
                 if gk <= 0:
+                    if not g_known[j]:  # the bracket's upper end was skipped: sample it now
+                        g_lo[j] = _gap(z_map, lo[j], ox, oy, oz, bx[j], by[j], bz[j])
                     hi[j] = t
                     g_hi[j] = gk
                     found[n_found] = j
                     n_found += 1
-                elif t < t_end[j]:
+                elif t < t_end[j] and steps[j] < n_max:
                     lo[j] = t
                     g_lo[j] = gk
+                    g_known[j] = True
                     active[keep] = j
                     keep += 1
             n_act = keep
-        for _ in range(6):  # bisection, then one secant step in the final bracket
+        if not refine:  # leave the brackets to the caller (see refine_ray)
             for f in range(n_found):
                 j = found[f]
-                mid = 0.5 * (lo[j] + hi[j])
-                gm = _gap(z_map, mid, ox, oy, oz, bx[j], by[j], bz[j])
-                under = gm <= 0
-                hi[j] = mid if under else hi[j]
-                g_hi[j] = gm if under else g_hi[j]
-                lo[j] = lo[j] if under else mid
-                g_lo[j] = g_lo[j] if under else gm
+                r = ray[j]
+                t_hit[r] = -1.0
+                bracket[r, 0], bracket[r, 1], bracket[r, 2], bracket[r, 3] = lo[j], hi[j], g_lo[j], g_hi[j]
+            continue
+        for _ in range(_BISECTIONS):
+            for f in range(n_found):
+                j = found[f]
+                lo[j], hi[j], g_lo[j], g_hi[j] = _bisect(z_map, lo[j], hi[j], g_lo[j], g_hi[j],
+                                                         ox, oy, oz, bx[j], by[j], bz[j])
         for f in range(n_found):
             j = found[f]
-            denom = g_lo[j] - g_hi[j]
-            frac = g_lo[j] / denom if denom > 0 else 0.5
-            t_hit[ray[j]] = lo[j] + min(max(frac, 0.0), 1.0) * (hi[j] - lo[j])
+            t_hit[ray[j]] = _secant(lo[j], hi[j], g_lo[j], g_hi[j])
+
+
+_BISECTIONS = 6  # then one secant step in the final bracket
+
+
+@numba.njit(cache=True)
+def _bisect(z_map, lo, hi, g_lo, g_hi, ox, oy, oz, bx, by, bz):
+    """One bisection of the bracket ``[lo, hi]`` (gaps ``g_lo > 0 >= g_hi``)."""
+    mid = 0.5 * (lo + hi)
+    gm = _gap(z_map, mid, ox, oy, oz, bx, by, bz)
+    under = gm <= 0
+    return (lo if under else mid), (mid if under else hi), (g_lo if under else gm), (gm if under else g_hi)
+
+
+@numba.njit(cache=True)
+def _secant(lo, hi, g_lo, g_hi):
+    """The secant crossing in the final bracket (its middle if the gaps do not decrease)."""
+    denom = g_lo - g_hi
+    frac = g_lo / denom if denom > 0 else 0.5
+    return lo + min(max(frac, 0.0), 1.0) * (hi - lo)
+
+
+@numba.njit(cache=True)
+def refine_ray(z_map, bracket, dirs, i, mx0, my0, oz, cell_m):
+    """The crossing (m) of ray ``i`` from the coarse bracket :func:`march_rays` left for it."""
+    lo, hi, g_lo, g_hi = bracket[i, 0], bracket[i, 1], bracket[i, 2], bracket[i, 3]
+    bx = dirs[i, 0] / cell_m
+    by = dirs[i, 1] / cell_m
+    bz = dirs[i, 2]
+    for _ in range(_BISECTIONS):
+        lo, hi, g_lo, g_hi = _bisect(z_map, lo, hi, g_lo, g_hi, mx0, my0, oz, bx, by, bz)
+    return _secant(lo, hi, g_lo, g_hi)
 
 
 @numba.njit(cache=True)
@@ -330,13 +427,17 @@ def box_hits(t, dirs, v0, v1, u0, u1, rot, lo_o, hi_o):
 
 
 @numba.njit(cache=True)
-def seen_by_right(depth, depth_r, rays_cam, rot, pos, rot_r, pos_r, fx, fy, cx, cy, seen):
+def seen_by_right(depth, rays_cam, rot, pos, rot_r, pos_r, fx, fy, cx, cy, t_surf_r, t_occ_r,
+                  z_map, bracket_r, dirs_r, mx0_r, my0_r, cell_m, seen):
     """Mark pixels whose point (left ``depth``, m) is also visible from the right camera.
 
     Each point is taken to the box frame (``rot``, ``pos``), into the right camera (``rot_r``,
     ``pos_r``) and projected (pinhole ``fx, fy, cx, cy``, px) to the nearest right pixel; it is
-    seen if the right depth ``depth_r`` there is valid and not clearly in front of it
-    (3 mm + 0.5 %). Writes ``seen`` (h, w) bool.
+    seen if the right depth there is valid and not clearly in front of it (3 mm + 0.5 %). The
+    right depth is ``min(t_surf_r, t_occ_r)`` (flat, m; inf = nothing), where the surface's
+    crossing is only refined (:func:`refine_ray`, in place) if its coarse bracket (``t_surf_r``
+    -1) straddles the threshold: elsewhere the bracket decides, so the mask is exact.
+    Writes ``seen`` (h, w) bool.
     """
     h, w = depth.shape
     for v in range(h):
@@ -358,6 +459,19 @@ def seen_by_right(depth, depth_r, rays_cam, rot, pos, rot_r, pos_r, fx, fy, cx, 
             pv = fy * r1 / r2 + cy
             ui = int(np.rint(min(max(pu, -1.0), float(w))))
             vi = int(np.rint(min(max(pv, -1.0), float(h))))
-            if 0 <= ui < w and 0 <= vi < h:
-                dr = depth_r[vi, ui]
-                seen[v, u] = dr > 0 and dr >= r2 * 0.995 - 3e-3
+            if not (0 <= ui < w and 0 <= vi < h):
+                continue
+            k = vi * w + ui
+            limit = r2 * 0.995 - 3e-3
+            t_occ = t_occ_r[k]
+            if t_surf_r[k] == -1.0:
+                lo, hi = bracket_r[k, 0], bracket_r[k, 1]
+                slack = 1e-12 * hi  # the secant point lies in the bracket up to round-off
+                if min(lo - slack, t_occ) >= limit:
+                    seen[v, u] = True
+                    continue
+                if min(hi + slack, t_occ) < limit:
+                    continue
+                t_surf_r[k] = refine_ray(z_map, bracket_r, dirs_r, k, mx0_r, my0_r, pos_r[2], cell_m)
+            dr = min(t_surf_r[k], t_occ)
+            seen[v, u] = np.isfinite(dr) and dr > 0 and dr >= limit
