@@ -31,6 +31,7 @@ import numba
 import numpy as np
 
 from skillgrade.robot.ik import DlsIk
+from skillgrade.robot.interpolation import interp, search_right
 from skillgrade.robot.models import ArmModel
 from skillgrade.world_model.heightmap import HeightMap
 from skillgrade.world_model.profile import Profile
@@ -84,11 +85,11 @@ def _demand_points(
     ``on_target``): the vertices ahead that demand an angle, as (u, h) relative to p_control (m)
     and u / L (each demands min(phi, acos(u / L))), and the largest polar angle of the crossings of
     the profile with the circle of radius ``length`` (rad; -inf if none)."""
-    z_desired = np.interp(x_m, xs, zs)
+    z_desired = interp(x_m, xs, zs)
     z0 = z_desired if on_target else z_m
     # the vertices ahead within reach, and the first one beyond (for the last segment)
-    first = np.searchsorted(xs, x_m + _ON_P_CONTROL_M, side="right")
-    stop = min(np.searchsorted(xs, x_m + length, side="right") + 1, xs.size)
+    first = search_right(xs, x_m + _ON_P_CONTROL_M)
+    stop = min(search_right(xs, x_m + length) + 1, xs.size)
     lift = clearance_m - z0
     n = max(stop - first, 0)
     u = np.empty(n)
@@ -193,9 +194,11 @@ def _segment_touches(
     d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
     length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     n = max(2, math.ceil(2.0 * length / r) + 1)
-    t = np.linspace(0.0, 1.0, n)
+    step = 1.0 / (n - 1)  # the samples t of np.linspace(0, 1, n): k * step, the last one 1
     margin = 0.5 * length / (n - 1)
-    undecided = []
+    width = c1 - c0 + 1
+    undecided = np.empty((r1 - r0 + 1) * width, np.int64)  # cells by their index in the block
+    count = 0
     for iy in range(r0, r1 + 1):
         for ix in range(c0, c1 + 1):
             h = z[iy, ix]
@@ -205,13 +208,17 @@ def _segment_touches(
             half = (half_cell, half_cell, 0.5 * h)
             sampled = math.inf
             for k in range(n):
-                sampled = min(sampled, _point_box_distance(a, d0, d1, d2, t[k], centre, half))
+                t = 1.0 if k == n - 1 else k * step + 0.0
+                sampled = min(sampled, _point_box_distance(a, d0, d1, d2, t, centre, half))
             if sampled < r:
                 return True
             if sampled - margin < r:
-                undecided.append((centre, half))
-    for centre, half in undecided:
-        if _golden_distance(a, b, centre, half) < r:
+                undecided[count] = (iy - r0) * width + (ix - c0)
+                count += 1
+    for i in range(count):
+        iy, ix = r0 + undecided[i] // width, c0 + undecided[i] % width
+        h = z[iy, ix]
+        if _golden_distance(a, b, (xc[ix], yc[iy], 0.5 * h), (half_cell, half_cell, 0.5 * h)) < r:
             return True
     return False
 
