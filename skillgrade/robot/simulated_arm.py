@@ -133,8 +133,14 @@ class SimulatedArm:
 
     def send_joint_velocity(self, velocity_rad_s: np.ndarray) -> None:
         """Apply joint velocities (rad/s) for one period and advance the clock by ``dt_s``."""
-        v = self._clip(np.array(velocity_rad_s, dtype=float))
-        v = self._stall(v)
+        v = np.array(velocity_rad_s, dtype=float)
+        clipped, saturated = _limit_command(
+            v, self._q, self._vmax, self._bounded, self._bounded_q, self._lo, self._hi, self.dt_s,
+            self._tau_required, self._tau_max,
+        )
+        self.clipped_commands += clipped
+        if saturated or self._episodes:
+            self._log_saturation()
         self._q = pin.integrate(self.arm.model, self._q, v * self.dt_s)
         self._v = v
         self._time_s += self.dt_s
@@ -144,20 +150,9 @@ class SimulatedArm:
         self._tau_required = self._estimator.joint_torques_with(self._terms, self.true_force_n)
         self._tau_measured = self._measure(self._tau_required)
 
-    def _clip(self, v: np.ndarray) -> np.ndarray:
-        """``v`` clipped in place; counts the commands it changes."""
-        if _clip_command(v, self._q, self._vmax, self._bounded, self._bounded_q, self._lo, self._hi, self.dt_s):
-            self.clipped_commands += 1
-        return v
-
-    def _stall(self, v: np.ndarray) -> np.ndarray:
-        """Block what saturated motors cannot do: a joint at its torque limit cannot move in the
-        direction of its torque (that would be positive work against the load, tau_j v_j > 0);
-        it can still yield. The other joints follow the command, so the tool deflects and falls
-        short of its commanded pose instead of pushing on."""
+    def _log_saturation(self) -> None:
+        """Open, extend and close the torque-limit episodes of the joints over their limits."""
         tau = self._tau_required
-        if not _stall_saturated(v, tau, self._tau_max) and not self._episodes:
-            return v
         over = np.abs(tau) > self._tau_max
         for j in np.flatnonzero(over):
             j = int(j)
@@ -170,7 +165,6 @@ class SimulatedArm:
             episode.peak_torque_nm = max(episode.peak_torque_nm, float(abs(tau[j])))
         for j in [j for j in self._episodes if not over[j]]:
             self._episodes.pop(j).end_time_s = self._time_s
-        return v
 
     def _measure(self, tau_required: np.ndarray) -> np.ndarray:
         return _measured_torques(tau_required, self._tau_max, self._sensor.error(self.dt_s))
@@ -181,32 +175,33 @@ class SimulatedArm:
 
 
 @numba.njit(cache=True)
-def _clip_command(
+def _limit_command(
     v: np.ndarray, q: np.ndarray, vmax: np.ndarray, bounded: np.ndarray, bounded_q: np.ndarray,
-    lower: np.ndarray, upper: np.ndarray, dt_s: float,
-) -> bool:
-    """Clip ``v`` (rad/s) in place to the speed limits, then so that no bounded joint passes its
-    position limit within ``dt_s`` (s); whether anything changed (NaN counts as a change)."""
+    lower: np.ndarray, upper: np.ndarray, dt_s: float, tau: np.ndarray, tau_max: np.ndarray,
+) -> tuple[bool, bool]:
+    """What the arm does with the command ``v`` (rad/s), in place: clipped to the speed limits and
+    so that no bounded joint passes its position limit within ``dt_s`` (s), then stalled where the
+    motors saturate. Whether the clip changed it (NaN counts as a change), and whether a joint is
+    over its torque limit ``tau_max`` under the required torques ``tau`` (N m).
+
+    The stall: a joint at its torque limit cannot move in the direction of its torque (that would
+    be positive work against the load, tau_j v_j > 0); it can still yield. The other joints follow
+    the command, so the tool deflects and falls short of its commanded pose instead of pushing on.
+    """
     original = v.copy()
     clip_to_speed_limits(v, vmax)
     clip_to_position_limits(v, q, bounded, bounded_q, lower, upper, dt_s)
+    clipped = False
     for j in range(v.size):
         if v[j] != original[j]:
-            return True
-    return False
-
-
-@numba.njit(cache=True)
-def _stall_saturated(v: np.ndarray, tau: np.ndarray, tau_max: np.ndarray) -> bool:
-    """Zero, in place, the velocity of each joint over its torque limit that would move in the
-    direction of its torque; whether any joint is over its limit."""
-    over = False
+            clipped = True
+    saturated = False
     for j in range(v.size):
         if abs(tau[j]) > tau_max[j]:
-            over = True
+            saturated = True
             if v[j] * tau[j] > 0:
                 v[j] = 0.0
-    return over
+    return clipped, saturated
 
 
 @numba.njit(cache=True)

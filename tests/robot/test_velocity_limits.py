@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from skillgrade.robot.ik import _tracking_velocity
-from skillgrade.robot.simulated_arm import _clip_command, _measured_torques, _stall_saturated
+from skillgrade.robot.simulated_arm import _limit_command, _measured_torques
 from skillgrade.robot.velocity_limits import clip_to_position_limits, scale_to_speed_limits
 
 BOUNDED = np.array([1, 3, 5])
@@ -63,14 +63,14 @@ def test_the_simulated_arms_command_arithmetic_equals_numpy_to_the_bit():
     rng = np.random.default_rng(3)
     tau_max = np.array([39.0] * 4 + [9.0] * 3)
     for v, q, dt in _cases(rng):
-        expected = _numpy_position_clip(np.clip(v, -VMAX, VMAX), q, dt)
-        got = v.copy()
-        changed = _clip_command(got, q, VMAX, BOUNDED, BOUNDED_Q, LOWER, UPPER, dt)
-        assert _same(got, expected) and changed == (not np.array_equal(expected, v))
+        clipped = _numpy_position_clip(np.clip(v, -VMAX, VMAX), q, dt)
         tau = rng.normal(0, 30.0, 7)
         over = np.abs(tau) > tau_max
-        stalled = np.where(over & (got * tau > 0), 0.0, got)
-        assert _stall_saturated(got, tau, tau_max) == over.any() and _same(got, stalled)
+        stalled = np.where(over & (clipped * tau > 0), 0.0, clipped)
+        got = v.copy()
+        changed, saturated = _limit_command(got, q, VMAX, BOUNDED, BOUNDED_Q, LOWER, UPPER, dt, tau, tau_max)
+        assert _same(got, stalled)
+        assert changed == (not np.array_equal(clipped, v)) and saturated == over.any()
         error = rng.normal(0, 1.0, 7)
         assert _same(_measured_torques(tau, tau_max, error), np.clip(tau, -tau_max, tau_max) + error)
 
@@ -79,5 +79,5 @@ def test_the_simulated_arms_command_arithmetic_equals_numpy_to_the_bit():
 def test_edge_values_clip_as_numpy_does(value):
     v = np.full(7, value)
     got = v.copy()
-    _clip_command(got, np.zeros(10), VMAX, BOUNDED, BOUNDED_Q, LOWER, UPPER, 0.025)
+    _limit_command(got, np.zeros(10), VMAX, BOUNDED, BOUNDED_Q, LOWER, UPPER, 0.025, np.zeros(7), VMAX)
     assert _same(got, _numpy_position_clip(np.clip(v, -VMAX, VMAX), np.zeros(10), 0.025))
