@@ -73,7 +73,7 @@ def theta_min(
     u, h, reach, crossing = _demand_points(
         desired.x_m, desired.z_m, x_m, 0.0 if z_m is None else z_m, z_m is None, clearance_m, length
     )
-    best = np.minimum(np.arctan2(h, u), np.arccos(reach)).max().item() if u.size else 0.0
+    best = _largest_demand(np.arctan2(h, u), np.arccos(reach)) if u.size else 0.0
     return float(min(max(best, crossing, 0.0), math.pi / 2))
 
 
@@ -116,6 +116,19 @@ def _demand_points(
                 crossing = max(crossing, math.atan2(ph, pu))
         ua, ha, outside_a = ub, hb, outside_b
     return u[:relevant], h[:relevant], reach[:relevant], crossing
+
+
+@numba.njit(cache=True)
+def _largest_demand(phi: np.ndarray, acos: np.ndarray) -> float:
+    """``np.max(np.minimum(phi, acos))`` (rad), NaN propagating as numpy's."""
+    best = -math.inf
+    for i in range(phi.size):
+        demand = phi[i] if phi[i] < acos[i] or math.isnan(phi[i]) else acos[i]
+        if demand > best or math.isnan(demand):
+            best = demand
+            if math.isnan(best):
+                return best
+    return best
 
 
 @numba.njit(cache=True)
