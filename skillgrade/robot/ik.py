@@ -28,7 +28,7 @@ import pinocchio as pin
 
 from skillgrade.robot.linalg import solve
 from skillgrade.robot.models import ArmModel
-from skillgrade.robot.tool_frame import tool_pose_to_se3
+from skillgrade.robot.tool_frame import ToolPlacement, tool_pose_to_se3
 from skillgrade.robot.velocity_limits import clip_to_position_limits, scale_to_speed_limits
 from skillgrade.world_model.tool import ToolPose
 
@@ -86,7 +86,8 @@ class DlsIk:
         self._hi = lim.upper_rad[self._bounded] - limit_margin_rad
         self._vmax = lim.velocity_rad_s
         self._eye6 = np.eye(6) * damping**2
-        self._rhs = np.empty((6, 2))  # the task and the posture right-hand sides, reused per step
+        self._rhs = np.empty((2, 6))  # the task and the posture right-hand sides, reused per step
+        self._target = ToolPlacement()
 
     def pose_error(self, q: np.ndarray, target: pin.SE3) -> np.ndarray:
         """6-D error ``log6(M(q)^-1 target)`` in the tool frame (m, rad); updates ``arm.data``."""
@@ -102,7 +103,8 @@ class DlsIk:
         The result respects the joint velocity limits and does not carry a bounded joint past its
         position limit (minus the margin) within ``dt_s`` (s).
         """
-        goal, rate = _as_se3(target), self.gain / dt_s
+        goal = target if isinstance(target, pin.SE3) else self._target.of(target)
+        rate = self.gain / dt_s
         if self.posture_gain_per_s <= 0:
             return self._limit(q, self._dls_step(q, goal, rate), dt_s)
         sol, posture = self._dls_solution(q, goal, rate, self.posture_gain_per_s)
@@ -170,9 +172,9 @@ class DlsIk:
         posture = posture_rate * pin.difference(self.arm.model, q, self.home_q)
         # one solve for both the task and the null-space projection of the posture
         rhs = self._rhs
-        rhs[:, 0] = rate * err
-        rhs[:, 1] = jac @ posture
-        return jac.T @ solve(jjt, rhs), posture
+        np.multiply(err, rate, out=rhs[0])
+        np.matmul(jac, posture, out=rhs[1])
+        return jac.T @ solve(jjt, rhs.T), posture
 
     def _limit_position(self, q: np.ndarray, dq: np.ndarray, dt_s: float) -> np.ndarray:
         clip_to_position_limits(dq, q, self._bounded, self._bounded_q, self._lo, self._hi, dt_s)

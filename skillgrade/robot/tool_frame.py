@@ -36,6 +36,28 @@ def tool_pose_to_se3(pose: ToolPose) -> pin.SE3:
     return pin.SE3(tool_rotation(pose.theta_rad), np.array((pose.x_m, pose.y_m, pose.z_m)))
 
 
+class ToolPlacement:
+    """One reused placement of the tool-control frame, refilled from a pose: what
+    :func:`tool_pose_to_se3` returns, without building three objects every control cycle (the IK's
+    target, issue 12). :meth:`of` returns the same object each time, valid until the next call."""
+
+    def __init__(self) -> None:
+        self._placement = pin.SE3.Identity()
+        self._rotation = np.eye(3)
+        self._translation = np.zeros(3)
+
+    def of(self, pose: ToolPose) -> pin.SE3:
+        """The placement for ``pose``, as :func:`tool_pose_to_se3` gives it."""
+        c, s = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
+        r, t = self._rotation, self._translation
+        r[0, 0], r[0, 2], r[2, 0], r[2, 2] = c, -s, s, c  # the rest of Rot_y stays 0 and 1
+        t[0], t[1], t[2] = pose.x_m, pose.y_m, pose.z_m
+        placement = self._placement
+        placement.rotation = r
+        placement.translation = t
+        return placement
+
+
 def se3_to_tool_pose(placement: pin.SE3) -> ToolPose:
     """The tool pose of a tool-control placement; theta is read from the x axis' rise (rad).
 

@@ -44,3 +44,13 @@ def test_flange_sits_above_the_face_centre_looking_down_onto_it():
     leading = face_centre + tool.length_m / 2 * x_t
     np.testing.assert_allclose(pose.leading_edge(tool), leading[[0, 2]])
     assert isinstance(m_flange, pin.SE3)
+
+
+def test_the_reused_placement_equals_a_new_one_to_the_bit():
+    from skillgrade.robot.tool_frame import ToolPlacement
+
+    reused = ToolPlacement()
+    rng = np.random.default_rng(8)
+    for _ in range(100):
+        pose = ToolPose(*rng.uniform(-1, 1, 3), float(rng.uniform(-math.pi, math.pi)))
+        assert np.array_equal(reused.of(pose).homogeneous, tool_pose_to_se3(pose).homogeneous)
