@@ -140,7 +140,13 @@ class TorqueSensorModel:
     """Seeded torque-sensor errors: white noise plus an Ornstein-Uhlenbeck bias (exact update).
 
     The bias starts at zero (sensors freshly zeroed) and drifts with the spec's time constant.
+    Each reading takes two standard normal draws per joint (bias drive, then white noise); they are
+    drawn from the generator in blocks of :data:`DRAWS_PER_BLOCK` readings, which is the same
+    stream as drawing them reading by reading (numpy fills an array draw after draw), at a
+    fraction of the cost per control cycle (issue 12).
     """
+
+    DRAWS_PER_BLOCK = 256
 
     def __init__(self, spec: TorqueSensorSpec, seed: int = 0) -> None:
         self.spec = spec
@@ -148,14 +154,22 @@ class TorqueSensorModel:
         self._noise = np.asarray(spec.noise_std_nm, dtype=float)
         self._bias_std = np.asarray(spec.bias_std_nm, dtype=float)
         self.bias_nm = np.zeros_like(self._noise)
+        self._draws = np.empty((0, 2, self._noise.size))
+        self._next_draw = 0
+        self._step = (math.nan, 1.0, 0.0)  # (dt_s, decay, sqrt(1 - decay^2)) of the last reading
 
     def error(self, dt_s: float) -> np.ndarray:
         """Advance the bias by ``dt_s`` (s) and return this reading's torque error (N m)."""
-        decay = math.exp(-dt_s / self.spec.bias_time_constant_s)
-        n = self._rng.standard_normal((2, self._noise.size))
-        self.bias_nm, error = _sensor_error(
-            self.bias_nm, self._bias_std, self._noise, n, decay, math.sqrt(1.0 - decay * decay)
-        )
+        if dt_s != self._step[0]:
+            decay = math.exp(-dt_s / self.spec.bias_time_constant_s)
+            self._step = (dt_s, decay, math.sqrt(1.0 - decay * decay))
+        _, decay, root = self._step
+        if self._next_draw == len(self._draws):
+            self._draws = self._rng.standard_normal((self.DRAWS_PER_BLOCK, 2, self._noise.size))
+            self._next_draw = 0
+        n = self._draws[self._next_draw]
+        self._next_draw += 1
+        self.bias_nm, error = _sensor_error(self.bias_nm, self._bias_std, self._noise, n, decay, root)
         return error
 
 

@@ -87,12 +87,13 @@ def test_ideal_sensor_has_no_error():
 
 
 def test_the_compiled_sensor_error_follows_the_numpy_model_to_the_bit():
-    """The Ornstein-Uhlenbeck update in numpy, as before it was compiled (issue 12)."""
+    """The Ornstein-Uhlenbeck update in numpy, reading by reading, as before it was compiled and
+    its draws taken in blocks (issue 12)."""
     spec = TorqueSensorSpec()
     model, rng = TorqueSensorModel(spec, seed=9), np.random.default_rng(9)
     noise, bias_std = np.asarray(spec.noise_std_nm), np.asarray(spec.bias_std_nm)
     bias = np.zeros(7)
-    for dt in [0.025] * 50 + [0.001, 10.0]:
+    for dt in [0.025] * 600 + [0.001, 10.0] + [0.025] * 10:  # across a block of draws
         decay = math.exp(-dt / spec.bias_time_constant_s)
         n = rng.standard_normal((2, 7))
         bias = decay * bias + bias_std * math.sqrt(1.0 - decay * decay) * n[0]
