@@ -131,7 +131,7 @@ def _largest_demand(phi: np.ndarray, acos: np.ndarray) -> float:
     return best
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
 def _circle_crossing(ua: float, ha: float, ub: float, hb: float, radius: float) -> tuple[bool, float, float]:
     """Whether segment a-b crosses the circle of ``radius`` around the origin, and where."""
     du, dh = ub - ua, hb - ha
@@ -236,7 +236,7 @@ def _segment_touches(
     return False
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
 def _span(centres: np.ndarray, half_cell: float, lo: float, hi: float, below: float) -> tuple[int, int]:
     """First and last index of the cells (centres ascending, m) overlapping [lo, hi] with their
     centre below ``below`` (m); first > last if none."""

@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
 def search_right(xs: np.ndarray, x: float) -> int:
     """The number of ``xs`` (ascending) at or below ``x``: where ``x`` goes after its equals."""
     lo, hi = 0, xs.size

@@ -16,19 +16,19 @@ import numba
 import numpy as np
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
 def _minimum(a: float, b: float) -> float:
     """``np.minimum`` of two values: NaN wins."""
     return a if a < b or math.isnan(a) else b
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
 def _maximum(a: float, b: float) -> float:
     """``np.maximum`` of two values: NaN wins."""
     return a if a > b or math.isnan(a) else b
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
 def clip_scalar(x: float, lo: float, hi: float) -> float:
     """``np.clip`` of one value: the maximum with ``lo``, then the minimum with ``hi``."""
     return _minimum(_maximum(x, lo), hi)
