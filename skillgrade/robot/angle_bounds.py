@@ -31,6 +31,7 @@ import numba
 import numpy as np
 
 from skillgrade.robot.ik import DlsIk
+from skillgrade.robot.interpolation import interp, search_right
 from skillgrade.robot.models import ArmModel
 from skillgrade.world_model.heightmap import HeightMap
 from skillgrade.world_model.profile import Profile
@@ -72,7 +73,7 @@ def theta_min(
     u, h, reach, crossing = _demand_points(
         desired.x_m, desired.z_m, x_m, 0.0 if z_m is None else z_m, z_m is None, clearance_m, length
     )
-    best = np.minimum(np.arctan2(h, u), np.arccos(reach)).max().item() if u.size else 0.0
+    best = _largest_demand(np.arctan2(h, u), np.arccos(reach)) if u.size else 0.0
     return float(min(max(best, crossing, 0.0), math.pi / 2))
 
 
@@ -84,11 +85,11 @@ def _demand_points(
     ``on_target``): the vertices ahead that demand an angle, as (u, h) relative to p_control (m)
     and u / L (each demands min(phi, acos(u / L))), and the largest polar angle of the crossings of
     the profile with the circle of radius ``length`` (rad; -inf if none)."""
-    z_desired = np.interp(x_m, xs, zs)
+    z_desired = interp(x_m, xs, zs)
     z0 = z_desired if on_target else z_m
     # the vertices ahead within reach, and the first one beyond (for the last segment)
-    first = np.searchsorted(xs, x_m + _ON_P_CONTROL_M, side="right")
-    stop = min(np.searchsorted(xs, x_m + length, side="right") + 1, xs.size)
+    first = search_right(xs, x_m + _ON_P_CONTROL_M)
+    stop = min(search_right(xs, x_m + length) + 1, xs.size)
     lift = clearance_m - z0
     n = max(stop - first, 0)
     u = np.empty(n)
@@ -118,6 +119,19 @@ def _demand_points(
 
 
 @numba.njit(cache=True)
+def _largest_demand(phi: np.ndarray, acos: np.ndarray) -> float:
+    """``np.max(np.minimum(phi, acos))`` (rad), NaN propagating as numpy's."""
+    best = -math.inf
+    for i in range(phi.size):
+        demand = phi[i] if phi[i] < acos[i] or math.isnan(phi[i]) else acos[i]
+        if demand > best or math.isnan(demand):
+            best = demand
+            if math.isnan(best):
+                return best
+    return best
+
+
+@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
 def _circle_crossing(ua: float, ha: float, ub: float, hb: float, radius: float) -> tuple[bool, float, float]:
     """Whether segment a-b crosses the circle of ``radius`` around the origin, and where."""
     du, dh = ub - ua, hb - ha
@@ -193,9 +207,11 @@ def _segment_touches(
     d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
     length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     n = max(2, math.ceil(2.0 * length / r) + 1)
-    t = np.linspace(0.0, 1.0, n)
+    step = 1.0 / (n - 1)  # the samples t of np.linspace(0, 1, n): k * step, the last one 1
     margin = 0.5 * length / (n - 1)
-    undecided = []
+    width = c1 - c0 + 1
+    undecided = np.empty((r1 - r0 + 1) * width, np.int64)  # cells by their index in the block
+    count = 0
     for iy in range(r0, r1 + 1):
         for ix in range(c0, c1 + 1):
             h = z[iy, ix]
@@ -205,18 +221,22 @@ def _segment_touches(
             half = (half_cell, half_cell, 0.5 * h)
             sampled = math.inf
             for k in range(n):
-                sampled = min(sampled, _point_box_distance(a, d0, d1, d2, t[k], centre, half))
+                t = 1.0 if k == n - 1 else k * step + 0.0
+                sampled = min(sampled, _point_box_distance(a, d0, d1, d2, t, centre, half))
             if sampled < r:
                 return True
             if sampled - margin < r:
-                undecided.append((centre, half))
-    for centre, half in undecided:
-        if _golden_distance(a, b, centre, half) < r:
+                undecided[count] = (iy - r0) * width + (ix - c0)
+                count += 1
+    for i in range(count):
+        iy, ix = r0 + undecided[i] // width, c0 + undecided[i] % width
+        h = z[iy, ix]
+        if _golden_distance(a, b, (xc[ix], yc[iy], 0.5 * h), (half_cell, half_cell, 0.5 * h)) < r:
             return True
     return False
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
 def _span(centres: np.ndarray, half_cell: float, lo: float, hi: float, below: float) -> tuple[int, int]:
     """First and last index of the cells (centres ascending, m) overlapping [lo, hi] with their
     centre below ``below`` (m); first > last if none."""
