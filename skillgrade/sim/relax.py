@@ -67,7 +67,7 @@ def _repose_drop_m(code, cell_m, tan_repose):
     return dist * cell_m * tan_repose
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _pair_flow_m(ha, hb, la, lb, drop, tol_m):
     """Loose thickness (m) moving from b to a (negative: a to b) of a pair with surfaces ``ha``,
     ``hb`` and loose layers ``la``, ``lb``: half the excess over the repose drop, within the loose
@@ -80,7 +80,7 @@ def _pair_flow_m(ha, hb, la, lb, drop, tol_m):
     return min(-t, lb)  # b -> a within b's
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _row_span(loose, h, fixed, masked, ra, rb, dc, c_from, c_to, step, drop, tol_m):
     """The pairs ``(ra, c) & (rb, c + dc)`` for ``c`` in ``range(c_from, c_to, step)`` (``c_from``
     of the sub-sweep's parity), but those with a ``fixed`` cell; whether any exchanged."""
@@ -100,7 +100,7 @@ def _row_span(loose, h, fixed, masked, ra, rb, dc, c_from, c_to, step, drop, tol
     return moved
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _aligned(c, first, step):
     """The first column >= ``c`` of the parity of ``first`` (step 2), or ``c`` (step 1)."""
     return c + ((first - c) & 1) if step == 2 else c
@@ -222,7 +222,7 @@ def _vertical_face_height_m(cohesion_pa: float, phi_rad: float, unit_weight_n_m3
     return float(culmann_stable_height_m(np.array([math.pi / 2]), cohesion_pa, phi_rad, unit_weight_n_m3)[0])
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _neighbour_distance(dy, dx, cell_m):
     """Distance (m) to the neighbour ``(dy, dx)`` of the 8-neighbourhood."""
     return (_SQRT2 if dy != 0 and dx != 0 else 1.0) * cell_m
@@ -308,13 +308,16 @@ def _lowest_within(h, k):
         for c in range(nx):
             line[c] = np.float32(h[r, c])
         _running_min(line, k, out)
-        rows[r, :] = out
+        for c in range(nx):
+            rows[r, c] = out[c]
     lowest = np.empty((ny, nx), np.float32)
-    col, out = np.empty(ny, np.float32), np.empty(ny, np.float32)
+    line, out = np.empty(ny, np.float32), np.empty(ny, np.float32)
     for c in range(nx):
-        col[:] = rows[:, c]
-        _running_min(col, k, out)
-        lowest[:, c] = out
+        for r in range(ny):
+            line[r] = rows[r, c]
+        _running_min(line, k, out)
+        for r in range(ny):
+            lowest[r, c] = out[r]
     return lowest
 
 
@@ -567,7 +570,7 @@ def _rest_sweep(intact, loose, h, dirty, stamp, touched, before, order, sweep, w
                 ra += g[2]
     # The next sweep starts from intact + loose, which may differ in the last bit from the surface
     # kept in step above: where it does, the pairs were evaluated on other values.
-    changed[:] = (ny, -1, nx, -1)
+    changed[0], changed[1], changed[2], changed[3] = ny, -1, nx, -1
     n_changed = 0
     for k in range(n_touched):
         r, c = touched[k] // nx, touched[k] % nx
