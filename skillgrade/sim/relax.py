@@ -482,8 +482,8 @@ def _disturb(dirty, r, c, nx):
 
 @numba.njit(
     int64(
-        float64[:, ::1], float64[:, ::1], float64[:, ::1], uint8[:, ::1], int64[:, ::1], int64[:], float64[:],
-        int64[:], int64, int64[:], float64, float64, float64, int64[:],
+        float64[:, ::1], float64[:, ::1], float64[:, ::1], uint8[:, ::1], int64[:, ::1], int64[:, ::1],
+        float64[::1], int64[::1], int64, int64[::1], float64, float64, float64, int64[::1],
     ),
     cache=True,
 )
@@ -495,7 +495,8 @@ def _rest_sweep(intact, loose, h, dirty, stamp, touched, before, order, sweep, w
     in ``dirty`` (parity of the whole arrays) is clear only if every pair of that sub-sweep in the
     tile was evaluated on the current values and did not exchange (so evaluating it again is a
     no-op). ``stamp``, ``touched``, ``before``:
-    the cells this sweep changed (first change: its number) and their loose layer before (m).
+    the cells this sweep changed (first change: its number), as (row, column), and their loose
+    layer before (m).
     Writes the bounding box of the cells whose loose layer changed to ``changed``; returns how many.
     """
     ny, nx = loose.shape
@@ -552,12 +553,12 @@ def _rest_sweep(intact, loose, h, dirty, stamp, touched, before, order, sweep, w
                             # reference counting, which tripled the sweep's time.
                             if stamp[ra, ca] != sweep:
                                 stamp[ra, ca] = sweep
-                                touched[n_touched] = ra * nx + ca
+                                touched[n_touched, 0], touched[n_touched, 1] = ra, ca
                                 before[n_touched] = loose[ra, ca]
                                 n_touched += 1
                             if stamp[rb, cb] != sweep:
                                 stamp[rb, cb] = sweep
-                                touched[n_touched] = rb * nx + cb
+                                touched[n_touched, 0], touched[n_touched, 1] = rb, cb
                                 before[n_touched] = loose[rb, cb]
                                 n_touched += 1
                             _disturb(dirty, ra, ca, nx)
@@ -573,7 +574,7 @@ def _rest_sweep(intact, loose, h, dirty, stamp, touched, before, order, sweep, w
     changed[0], changed[1], changed[2], changed[3] = ny, -1, nx, -1
     n_changed = 0
     for k in range(n_touched):
-        r, c = touched[k] // nx, touched[k] % nx
+        r, c = touched[k, 0], touched[k, 1]
         fresh = intact[r, c] + loose[r, c]
         if fresh != h[r, c]:
             h[r, c] = fresh
@@ -661,7 +662,7 @@ def relax_to_rest(
     h = intact + loose
     dirty = np.full((-(-ny // _TILE_ROWS), -(-nx // _TILE_COLS)), _ALL_CODES, dtype=np.uint8)
     stamp = np.zeros((ny, nx), dtype=np.int64)
-    touched, before = np.empty(ny * nx, dtype=np.int64), np.empty(ny * nx)
+    touched, before = np.empty((ny * nx, 2), dtype=np.int64), np.empty(ny * nx)
     win, changed_at = np.empty(4, dtype=np.int64), np.empty(4, dtype=np.int64)
     fail(box)
     active = box
