@@ -100,7 +100,8 @@ class DepthToHeightMap:
         self.grid = grid
         self.median_px = median_px
         self.inpaint_radius_px = inpaint_radius_px
-        self._rays_box = np.ascontiguousarray(intrinsics.pixel_rays() @ camera_pose.rotation.T)  # camera-z scaled
+        # Box-frame pixel rays, scaled to unit camera z.
+        self._rays_box = np.ascontiguousarray(intrinsics.pixel_rays() @ camera_pose.rotation.T)
 
     def clean_depth(self, depth_m: np.ndarray) -> np.ndarray:
         """Steps 1-3: mask, inpaint, median blur; returns depth (m, float64)."""
