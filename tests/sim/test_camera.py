@@ -200,3 +200,16 @@ def test_the_oracle_comparison_can_fail():
     ref = ReferenceDepthCamera().render(hm)
     off = DepthCamera(march_step_m=0.005).render(hm)
     assert not np.array_equal(off, ref)
+
+
+def test_a_sample_never_leaves_its_taps_range():
+    # The march skips steps on this property (a ray above the taps' maximum is above the sample).
+    rng = np.random.default_rng(1)
+    img = rng.normal(0.1, 0.05, (20, 30)).astype(np.float32)
+    out = np.float32(-1e3)
+    for mx, my in rng.uniform(-1.5, 31.5, (20_000, 2)).astype(np.float32):
+        s = ray_march.sample_bilinear(img, mx, my, out)
+        ix, iy = int(np.floor(mx)), int(np.floor(my))
+        taps = [img[y, x] if 0 <= x < 30 and 0 <= y < 20 else out
+                for y in (iy, iy + 1) for x in (ix, ix + 1)]
+        assert min(taps) <= s <= max(taps)
