@@ -56,7 +56,7 @@ def _fma64(typingctx, a, b, c):
 _OUTSIDE = np.float32(-1e3)  # surface height off the map (m): no ray meets it
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def dot3(x0: float, x1: float, x2: float, y0: float, y1: float, y2: float) -> float:
     """``x . y`` as numpy's matmul forms it for an inner size of 3 (product, then two FMAs)."""
     return _fma64(x2, y2, _fma64(x1, y1, x0 * y0))
@@ -94,14 +94,14 @@ def sample_bilinear(img, mx, my, outside):
     return _fma32(sy, v1 - v0, v0)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _gap(z_map, t, ox, oy, oz, bx, by, bz):
     """Height (m) of the ray point at parameter ``t`` above the surface below it."""
     z = sample_bilinear(z_map, np.float32(ox + t * bx), np.float32(oy + t * by), _OUTSIDE)
     return oz + t * bz - np.float64(z)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _level(travel):
     """Smallest level ``L`` whose radius ``4 * 2**L`` (cells) is at least ``travel`` (cells)."""
     level = 0
@@ -165,9 +165,6 @@ def _cleared_steps(bounds, ox, oy, oz, bx, by, bz, lo, dt, t_end, inv_step, inv_
         return 0, lo, False
     cx = min(max(int(math.floor(ox + lo * bx)), 0), nx - 1)
     cy = min(max(int(math.floor(oy + lo * by)), 0), ny - 1)
-    room = (oz + lo * bz - np.float64(bounds[0, cy, cx])) * inv_step  # steps above the tightest bound
-    if room < 3.0:
-        return 0, lo, False  # near the surface (the usual case): looser bounds clear even less
     a_lo = oz + lo * bz
     best = 0
     bound = 0.0
@@ -280,8 +277,14 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
             keep = 0
             for a in range(n_act):
                 j = active[a]
-                k, t_k, past = _cleared_steps(bounds, ox, oy, oz, bx[j], by[j], bz[j], lo[j], dt[j],
-                                              t_end[j], inv_step, inv_cells[j], n_max - steps[j], nx, ny)
+                # Near the surface (the usual case) the tightest bound clears nothing: only rays
+                # at least 3 steps above it try to skip.
+                cx = min(max(int(math.floor(ox + lo[j] * bx[j])), 0), nx - 1)
+                cy = min(max(int(math.floor(oy + lo[j] * by[j])), 0), ny - 1)
+                k, t_k, past = 0, lo[j], False
+                if (oz + lo[j] * bz[j] - np.float64(bounds[0, cy, cx])) * inv_step >= 3.0:
+                    k, t_k, past = _cleared_steps(bounds, ox, oy, oz, bx[j], by[j], bz[j], lo[j], dt[j],
+                                                  t_end[j], inv_step, inv_cells[j], n_max - steps[j], nx, ny)
                 if k > 0:
                     if not past:
                         lo[j] = t_k
@@ -328,7 +331,7 @@ def march_rays(z_map, bounds, levels, dirs, origin, mx0, my0, cell_m, z_top, z_b
 _BISECTIONS = 6  # then one secant step in the final bracket
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _bisect(z_map, lo, hi, g_lo, g_hi, ox, oy, oz, bx, by, bz):
     """One bisection of the bracket ``[lo, hi]`` (gaps ``g_lo > 0 >= g_hi``)."""
     mid = 0.5 * (lo + hi)
@@ -337,7 +340,7 @@ def _bisect(z_map, lo, hi, g_lo, g_hi, ox, oy, oz, bx, by, bz):
     return (lo if under else mid), (mid if under else hi), (g_lo if under else gm), (gm if under else g_hi)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _secant(lo, hi, g_lo, g_hi):
     """The secant crossing in the final bracket (its middle if the gaps do not decrease)."""
     denom = g_lo - g_hi
