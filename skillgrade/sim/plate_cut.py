@@ -36,7 +36,7 @@ TOUCH_TOL_M = 1e-9
 @numba.njit(cache=True)
 def cut_under_plate(
     intact, loose, peak, ref, contact, touched, graded, graded_h, pre_pass, xc,
-    wr0, wr1, wc0, wc1, r0, r1, c0, c1,
+    wr0, wr1, wc0, wc1, pr0, pr1, pc0, pc1, r0, r1, c0, c1,
     x, x_end, z, tan_theta, has_last, dz_last, dtan_last, conf_k,
     zp, sink, vol_rows,
 ):
@@ -48,6 +48,8 @@ def cut_under_plate(
             contact; graded this pass).
         xc: cell centres along x (m).
         wr0, wr1, wc0, wc1: the tool window (rows, columns, end exclusive).
+        pr0, pr1, pc0, pc1: the previous footprint, where ``contact`` holds (ends exclusive; empty
+            after a lift).
         r0, r1, c0, c1: the footprint block (rows end exclusive, ``c1`` the front column, inclusive).
         x, x_end, z: the trailing edge's x and z and the front's x (m).
         tan_theta: tangent of the plate angle (-).
@@ -67,9 +69,11 @@ def cut_under_plate(
         zp[j] = max(z + (xj - x) * tan_theta, 0.0)
 
     # Cells leaving the footprint: graded behind the trailing edge if the underside touched them
-    # (a lifted plate leaves its pile beneath it dropped, not graded).
-    for r in range(wr0, wr1):
-        for c in range(wc0, wc1):
+    # (a lifted plate leaves its pile beneath it dropped, not graded). The cells under the plate are
+    # those of the previous footprint (a sub-step moves the plate by half a cell, well inside the
+    # window); no other cell of the window is.
+    for r in range(max(wr0, pr0), min(wr1, pr1)):
+        for c in range(max(wc0, pc0), min(wc1, pc1)):
             if contact[r, c] and not (r0 <= r < r1 and c0 <= c <= c1):
                 if touched[r, c] and xc[c] < x:
                     graded[r, c] = True

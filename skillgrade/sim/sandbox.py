@@ -62,6 +62,10 @@ from skillgrade.world_model.heightmap import GridSpec, HeightMap
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
 
 
+#: An empty block of cells ``(r0, r1, c0, c1)``.
+_NO_BLOCK = (0, 0, 0, 0)
+
+
 class SandBox:
     """A closed box of granular material on a height-map grid.
 
@@ -123,6 +127,7 @@ class SandBox:
         self._wedge_k = wedge_length_factor(material)
         self._pose: ToolPose | None = None
         self._sub_pose: ToolPose | None = None
+        self._footprint = _NO_BLOCK  # the cells under the plate (rows, columns, ends exclusive)
         self._worked_rows: slice | None = None  # the band of the track the plate last worked
         self._in_pass = False
         self.iteration = 0
@@ -219,6 +224,7 @@ class SandBox:
             return  # already lifted, the books already clear (the simulator asks every cycle in free air)
         self._pose = None
         self._sub_pose = None
+        self._footprint = _NO_BLOCK
         self._contact[:] = False
         self._touched[:] = False
 
@@ -307,11 +313,12 @@ class SandBox:
         depth, touching, pile, normal, n_cells, over_wedge, beyond = plate_substep(
             self._intact, self._loose, self._peak, self._ref, self._contact, self._touched,
             self._graded, self._graded_h, self._pre_pass, self._scratch, self._xc,
-            wr.start, wr.stop, wc.start, wc.stop, rows.start, rows.stop, c_lo, c_hi,
+            wr.start, wr.stop, wc.start, wc.stop, *self._footprint, rows.start, rows.stop, c_lo, c_hi,
             pose.x_m, pose.x_m + reach, pose.z_m, tan_theta, last is not None, dz_last, dtan_last, conf_k,
             orders, cell, self._tan_repose, self.tol_m, self._ahead_cells,
             max(math.cos(theta), 1e-3), tool.width_m, *self._bekker, self._wedge_k,
         )
+        self._footprint = (rows.start, rows.stop, c_lo, c_hi + 1)
         m = self.material
         pile_kg = pile * (m.bulk_density_kg_m3 * g.cell_area_m2)
         plate, area = plate_force_from_load(normal, n_cells, theta, cell, m, sign)

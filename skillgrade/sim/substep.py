@@ -26,13 +26,14 @@ from skillgrade.sim.relax import sweep_window
 @numba.njit(cache=True)
 def plate_substep(
     intact, loose, peak, ref, contact, touched, graded, graded_h, pre_pass, scratch, xc,
-    wr0, wr1, wc0, wc1, r0, r1, c0, c1,
+    wr0, wr1, wc0, wc1, pr0, pr1, pc0, pc1, r0, r1, c0, c1,
     x, x_end, z, tan_theta, has_last, dz_last, dtan_last, conf_k,
     orders, cell_m, tan_repose, tol_m, ahead_cells,
     cos_theta, width_m, bekker_n, k_c, k_phi, cohesion_pa, unit_weight, n_c, n_gamma, wedge_k,
 ):
     """One sub-step in place on the box arrays (see :func:`~skillgrade.sim.plate_cut.cut_under_plate`
-    for the layers, the window ``wr0:wr1, wc0:wc1`` and the footprint ``r0:r1, c0..c1``).
+    for the layers, the window ``wr0:wr1, wc0:wc1``, the previous footprint ``pr0:pr1, pc0:pc1`` and
+    this one, ``r0:r1, c0..c1``).
 
     ``orders``: ``(sweeps, 8)`` sub-sweep orders of the window's loose-flow sweeps; ``scratch``: a
     box-sized float64 plane for their surface. ``ahead_cells``: how far ahead of the front edge the
@@ -49,7 +50,7 @@ def plate_substep(
     vol_rows = np.empty(nrow)
     depth, touching = cut_under_plate(
         intact, loose, peak, ref, contact, touched, graded, graded_h, pre_pass, xc,
-        wr0, wr1, wc0, wc1, r0, r1, c0, c1,
+        wr0, wr1, wc0, wc1, pr0, pr1, pc0, pc1, r0, r1, c0, c1,
         x, x_end, z, tan_theta, has_last, dz_last, dtan_last, conf_k,
         zp, sink, vol_rows,
     )
