@@ -9,3 +9,7 @@ converted once in :mod:`skillgrade.units`.
 """
 
 __version__ = "0.1.0"
+
+from skillgrade._numba_cache import ensure_fresh as _ensure_fresh_numba_cache
+
+_ensure_fresh_numba_cache()  # a kernel module changed: recompile everything once (see the module)
