@@ -12,7 +12,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.linalg import LinAlgError, _umath_linalg
+from numpy.linalg import LinAlgError
+
+try:  # numpy's own LAPACK gufuncs: private, so a numpy without them falls back to the public solve
+    from numpy.linalg import _umath_linalg
+except ImportError:  # pragma: no cover - every numpy from 1.26 to 2.4 has them
+    _umath_linalg = None
 
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -22,6 +27,8 @@ def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     numpy's warning of the invalid value): where LAPACK fails, numpy fills the solution with NaN,
     so its first element tells (a NaN input that reaches it raises too).
     """
+    if _umath_linalg is None:
+        return np.linalg.solve(a, b)
     x = _umath_linalg.solve1(a, b) if b.ndim == 1 else _umath_linalg.solve(a, b)
     if math.isnan(x.item(0)):
         raise LinAlgError("Singular matrix")
