@@ -27,30 +27,26 @@ from numba import types
 from numba.extending import intrinsic
 
 
-@intrinsic
-def _fma32(typingctx, a, b, c):
-    """``a * b + c`` rounded once (float32), LLVM's ``llvm.fma``."""
-    sig = types.float32(types.float32, types.float32, types.float32)
+def _fused_multiply_add(nb_type, llvm_type):
+    """An intrinsic ``a * b + c`` rounded once in ``nb_type``, LLVM's ``llvm.fma``."""
 
-    def codegen(context, builder, signature, args):
-        f32 = ir.FloatType()
-        fn = builder.module.declare_intrinsic("llvm.fma", [f32], ir.FunctionType(f32, [f32, f32, f32]))
-        return builder.call(fn, args)
+    @intrinsic
+    def fma(typingctx, a, b, c):
+        sig = nb_type(nb_type, nb_type, nb_type)
 
-    return sig, codegen
+        def codegen(context, builder, signature, args):
+            fn = builder.module.declare_intrinsic(
+                "llvm.fma", [llvm_type], ir.FunctionType(llvm_type, [llvm_type, llvm_type, llvm_type])
+            )
+            return builder.call(fn, args)
+
+        return sig, codegen
+
+    return fma
 
 
-@intrinsic
-def _fma64(typingctx, a, b, c):
-    """``a * b + c`` rounded once (float64), LLVM's ``llvm.fma``."""
-    sig = types.float64(types.float64, types.float64, types.float64)
-
-    def codegen(context, builder, signature, args):
-        f64 = ir.DoubleType()
-        fn = builder.module.declare_intrinsic("llvm.fma", [f64], ir.FunctionType(f64, [f64, f64, f64]))
-        return builder.call(fn, args)
-
-    return sig, codegen
+_fma32 = _fused_multiply_add(types.float32, ir.FloatType())
+_fma64 = _fused_multiply_add(types.float64, ir.DoubleType())
 
 
 _OUTSIDE = np.float32(-1e3)  # surface height off the map (m): no ray meets it
