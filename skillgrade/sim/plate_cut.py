@@ -96,14 +96,20 @@ def cut_under_plate(
             entering = not contact[r, c]
             contact[r, c] = True
             if entering:
+                # The surface a cell had when it came under the plate, without this pass's pile
+                # (pushed, not run over); what the plate deposits into its gap later travels with
+                # it. Where the surface stands above the plate (the front edge slicing into a pile
+                # or a bank) the part above is cut, not pressed: the reference starts at the plate.
                 peak[r, c] = min(h, pre_pass[r, c])
                 ref[r, c] = min(peak[r, c], zp[j])
             touching = h >= zp[j] - TOUCH_TOL_M
+            # Coming down onto material still under it compacts it: the reference rises by the
+            # descent, never above the material (so a lift and a return reload the same sinkage).
             if descending and touching and not entering and h > ref[r, c]:
                 press = min(max(-(dz_last + (xs[j] - x) * dtan_last), 0.0), h - zp[j])
                 ref[r, c] = min(ref[r, c] + press, h)
             s = 0.0
-            if touching:
+            if touching:  # pressed only below the repose line through the cutting edge
                 s = max(min(ref[r, c] - zp[j], (xs[j] - x) * conf_k), 0.0)
                 touched[r, c] = True
                 touching_any = True

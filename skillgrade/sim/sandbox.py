@@ -22,6 +22,10 @@ One physics sub-step, the plate advancing at most half a cell (DESIGN §4 steps 
 5. **Force** on the plate from the cut depth (wedge), the pressed material (sinkage) and the pile
    (:mod:`skillgrade.sim.forces`).
 
+Steps 1-4 and the sums behind step 5 run as one compiled call (:mod:`skillgrade.sim.substep`, numba
+kernels that reproduce the NumPy code they replaced, kept as the tests' oracle); the force laws
+are evaluated here on its scalars.
+
 What is cut and what is pressed (a modelling choice, argued from the geometry). The material the
 plate passes through is CUT: it leaves the footprint ahead and its resistance is the cutting wedge
 (Reece/McKyes, with the dead wedge of :mod:`skillgrade.sim.forces`) plus the pile's surcharge and
