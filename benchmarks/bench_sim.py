@@ -29,7 +29,7 @@ import numpy as np
 from skillgrade.perception.depth_to_heightmap import DepthToHeightMap
 from skillgrade.sim.camera import DepthCamera
 from skillgrade.sim.materials import PRESETS
-from skillgrade.sim.relax import sweep_window
+from skillgrade.sim.loose_flow import sweep_window
 from skillgrade.sim.sandbox import SandBox
 from skillgrade.world_model.generators import natural_cubic_spline
 from skillgrade.world_model.heightmap import GridSpec

@@ -16,9 +16,9 @@ One physics sub-step, the plate advancing at most half a cell (DESIGN §4 steps 
    it sheds sideways lies as windrows beside the track (paper Sec. V-A.1: the largest peak at the
    profile end comes from the increased accumulation).
 4. **Relax** a window around the tool (``relax_sweeps_per_substep`` sweeps; cells under the plate
-   are held by it) and, every ``failure_interval_s``, fail intact faces above their stable height
-   (:mod:`skillgrade.sim.relax`). ``end_pass`` relaxes the box to convergence, sweeping only where
-   something still moves.
+   are held by it; :mod:`skillgrade.sim.loose_flow`) and, every ``failure_interval_s``, fail intact
+   faces above their stable height (:mod:`skillgrade.sim.intact_failure`). ``end_pass`` relaxes the
+   box to convergence, sweeping only where something still moves (:mod:`skillgrade.sim.relax`).
 5. **Force** on the plate from the cut depth (wedge), the pressed material (sinkage) and the pile
    (:mod:`skillgrade.sim.forces`).
 
@@ -60,7 +60,8 @@ from skillgrade.sim.forces import (
 from skillgrade.sim.footprint import band, column, tool_window
 from skillgrade.sim.materials import Material
 from skillgrade.sim.plate_pass import release_ahead
-from skillgrade.sim.relax import fail_intact, relax_to_rest
+from skillgrade.sim.intact_failure import fail_intact
+from skillgrade.sim.relax import relax_to_rest
 from skillgrade.sim.substep import plate_substep
 from skillgrade.world_model.heightmap import GridSpec, HeightMap
 from skillgrade.world_model.tool import ToolGeometry, ToolPose

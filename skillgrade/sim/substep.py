@@ -5,7 +5,7 @@ about one per control cycle; each used to cost some sixty NumPy calls, and each 
 called from Python still costs a dispatch. :func:`plate_substep` runs the pieces back to back in
 one call: the cut under the plate (:mod:`skillgrade.sim.plate_cut`), the deposit ahead of it
 (:mod:`skillgrade.sim.plate_pass`), the loose-flow sweeps of the tool window with the footprint
-held (:mod:`skillgrade.sim.relax`), the pile ahead of the edge and the plate's Bekker load
+held (:mod:`skillgrade.sim.loose_flow`), the pile ahead of the edge and the plate's Bekker load
 (:mod:`skillgrade.sim.forces`). What it returns are the inputs of the force laws, which the
 sandbox evaluates in Python (they are a handful of scalars).
 """
@@ -20,7 +20,7 @@ import numpy as np
 from skillgrade.sim.forces import bekker_normal_load, pile_rise, split_pile
 from skillgrade.sim.plate_cut import cut_under_plate
 from skillgrade.sim.plate_pass import deposit_rows
-from skillgrade.sim.relax import sweep_window
+from skillgrade.sim.loose_flow import sweep_window
 
 
 @numba.njit(cache=True)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from skillgrade.sim.materials import PRESETS, Material, numeric_fields
-from skillgrade.sim.relax import culmann_stable_height_m
+from skillgrade.sim.intact_failure import culmann_stable_height_m
 
 
 def test_every_field_has_unit_and_doc():

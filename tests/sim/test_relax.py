@@ -6,9 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from skillgrade.sim import relax
+from skillgrade.sim import intact_failure, loose_flow, relax
 from skillgrade.sim.materials import PRESETS
-from skillgrade.sim.relax import culmann_stable_height_m, relax_loose_sweep
+from skillgrade.sim.intact_failure import culmann_stable_height_m
+from skillgrade.sim.loose_flow import relax_loose_sweep
 from skillgrade.sim.sandbox import SandBox
 from skillgrade.world_model.heightmap import GridSpec
 from tests.sim.reference import relax_ref
@@ -222,7 +223,7 @@ def test_sweep_window_kernel_on_views_of_a_bigger_box(seed):
     for _ in range(4):
         order = rng.permutation(8)
         before = part.copy()
-        moved = relax.sweep_window(
+        moved = loose_flow.sweep_window(
             intact[win], part, h, order, CELL_M, 0.7, 1e-5, held[0].start, held[0].stop, held[1].start, held[1].stop
         )
         relax_ref.relax_loose_sweep(intact[win], expected[win], CELL_M, 0.7, order, tol_m=1e-5, held=held)
@@ -242,7 +243,7 @@ def test_fail_intact_kernel_is_the_reference_on_random_states(material, shape):
         intact, loose = random_layers(rng, shape, relief)
         movable = (rng.random(shape) < 0.8) if seed % 2 else None
         i_ref, l_ref = intact.copy(), loose.copy()
-        conv = relax.fail_intact(intact, loose, CELL_M, tan, c, phi, gamma, movable, 1e-5)
+        conv = intact_failure.fail_intact(intact, loose, CELL_M, tan, c, phi, gamma, movable, 1e-5)
         expected = relax_ref.fail_intact(i_ref, l_ref, CELL_M, tan, c, phi, gamma, movable, 1e-5)
         assert_bits_equal(conv, expected)
         assert_bits_equal(intact, i_ref)
@@ -260,7 +261,7 @@ def test_fail_intact_cohesive_face_only_where_it_exceeds_h_c():
         intact = np.full((20, 120), 0.02)
         intact[:, :60] += face
         expected = relax_ref.fail_intact(intact.copy(), np.zeros_like(intact), CELL_M, tan, c, phi, gamma)
-        conv = relax.fail_intact(intact, np.zeros_like(intact), CELL_M, tan, c, phi, gamma)
+        conv = intact_failure.fail_intact(intact, np.zeros_like(intact), CELL_M, tan, c, phi, gamma)
         assert_bits_equal(conv, expected)
         assert bool(conv.any()) == fails
 
@@ -356,7 +357,7 @@ def test_fail_intact_kernel_is_the_reference_on_recorded_windows(recorded, mater
     movable = recorded[f"{key}_movable"]
     intact, loose = recorded[f"{key}_intact"].copy(), recorded[f"{key}_loose"].copy()
     i_ref, l_ref = intact.copy(), loose.copy()
-    conv = relax.fail_intact(intact, loose, CELL_M, tan, c, phi, gamma, movable, 1e-5)
+    conv = intact_failure.fail_intact(intact, loose, CELL_M, tan, c, phi, gamma, movable, 1e-5)
     expected = relax_ref.fail_intact(i_ref, l_ref, CELL_M, tan, c, phi, gamma, movable, 1e-5)
     assert_bits_equal(conv, expected)
     assert_bits_equal(intact, i_ref)

@@ -17,7 +17,7 @@ from skillgrade.sim.forces import ContactForce, ForceBreakdown, drag_force, wedg
 from skillgrade.sim.materials import Material
 from skillgrade.sim.plate_contact import bearing_capacity_pa, bekker_pressure_pa
 from skillgrade.sim.footprint import band, column
-from skillgrade.sim.relax import relax_loose_sweep
+from skillgrade.sim.loose_flow import relax_loose_sweep
 from skillgrade.sim.sandbox import SandBox
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
 

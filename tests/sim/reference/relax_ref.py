@@ -1,4 +1,5 @@
-"""The numpy reference (test oracle, issue 12) of :mod:`skillgrade.sim.relax`: the vectorised
+"""The numpy reference (test oracle, issue 12) of :mod:`skillgrade.sim.loose_flow`, :mod:`skillgrade.sim.intact_failure`
+and :mod:`skillgrade.sim.relax`: the vectorised
 implementation that the numba kernels replaced, kept unchanged in behaviour (column-split layout of
 the loose-flow sweep, cv2 erosion of the cohesive check, relax_to_rest's full window sweeps).
 Nothing in the package imports it; ``tests/sim/test_relax.py`` runs the kernels against it.

@@ -1,0 +1,194 @@
+"""Loose flow on a height map: avalanching of disturbed material to its repose angle (DESIGN §4
+step 4).
+
+The material is two layers per cell: ``intact`` (the top of undisturbed material, m above the box
+floor) and ``loose`` (thickness of disturbed material on it, m). Only loose material flows.
+
+A neighbouring pair (8-neighbourhood, distance ``dx`` or ``sqrt(2) dx``) whose surface difference
+exceeds ``distance * tan(repose)`` exchanges half the excess, which puts the pair exactly at the
+repose angle; the flow is limited to the loose material of the higher cell. The pairs are coloured
+so that each cell is in at most one pair per sub-sweep (4 directions x 2 parities), which makes
+every exchange exact (no overshoot) and conserves mass to round-off; the sub-sweep order is
+shuffled each sweep from a seeded generator so no direction is favoured (no drift). A pair whose
+excess is below ``tol_m`` does not exchange, so a converged state is a fixed point: relaxing it
+again changes nothing.
+
+The sweep is a numba kernel in plain loops (issue 12) doing the same floating-point operations in
+the same order as the NumPy code it replaced (kept as the test oracle in
+``tests/sim/reference/relax_ref.py``), so its results are bit for bit the same.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numba import boolean, float64, int64
+
+SQRT2 = math.sqrt(2.0)
+
+F2 = float64[:, :]  # 2-D float64, any layout (the tool window is a strided view of the box)
+_B2 = boolean[:, :]
+_NO_MASK = np.zeros((0, 0), dtype=np.bool_)  # "every cell movable"
+
+
+@numba.njit(numba.types.UniTuple(int64, 8)(int64, int64, int64), cache=True)
+def _sub_sweep_geometry(code, ny, nx):
+    """Pairs (r, c) & (r + dr, c + dc) of sub-sweep ``code`` = direction*2 + parity, as
+    ``[r_start, r_stop, r_step, c_start, c_stop, c_step, dr, dc]``: +x pairs with c of the parity,
+    +y pairs with r of the parity, +x+y pairs with c of the parity, -x+y pairs with c of the other
+    parity (odd c for parity 0, even c >= 2 for parity 1)."""
+    k, p = code // 2, code % 2
+    if k == 0:
+        return 0, ny, 1, p, nx - 1, 2, 0, 1
+    if k == 1:
+        return p, ny - 1, 2, 0, nx, 1, 1, 0
+    if k == 2:
+        return 0, ny - 1, 1, p, nx - 1, 2, 1, 1
+    return 0, ny - 1, 1, 1 + p, nx, 2, 1, -1
+
+
+@numba.njit(float64(int64, float64, float64), cache=True)
+def _repose_drop_m(code, cell_m, tan_repose):
+    """Surface difference (m) of a pair of sub-sweep ``code`` at the repose angle: ``(dist * dx) * tan``."""
+    dist = SQRT2 if code // 2 >= 2 else 1.0
+    return dist * cell_m * tan_repose
+
+
+@numba.njit(cache=True)
+def _pair_flow_m(ha, hb, la, lb, drop, tol_m):
+    """Loose thickness (m) moving from b to a (negative: a to b) of a pair with surfaces ``ha``,
+    ``hb`` and loose layers ``la``, ``lb``: half the excess over the repose drop, within the loose
+    layer of the giving cell; 0 inside the dead band ``tol_m``."""
+    diff = ha - hb
+    e = abs(diff) - drop
+    if not e > tol_m:  # dead band: a converged state is a fixed point
+        return 0.0
+    t = min(math.copysign(e * 0.5, diff), la)  # a -> b within a's loose layer
+    return min(-t, lb)  # b -> a within b's
+
+
+@numba.njit(cache=True)
+def _row_span(loose, h, fixed, masked, ra, rb, dc, c_from, c_to, step, drop, tol_m):
+    """The pairs ``(ra, c) & (rb, c + dc)`` for ``c`` in ``range(c_from, c_to, step)`` (``c_from``
+    of the sub-sweep's parity), but those with a ``fixed`` cell; whether any exchanged."""
+    moved = False
+    ca = c_from
+    while ca < c_to:
+        cb = ca + dc
+        if not (masked and (fixed[ra, ca] or fixed[rb, cb])):
+            t = _pair_flow_m(h[ra, ca], h[rb, cb], loose[ra, ca], loose[rb, cb], drop, tol_m)
+            if t != 0.0:
+                moved = True
+                loose[ra, ca] += t
+                loose[rb, cb] -= t
+                h[ra, ca] += t
+                h[rb, cb] -= t
+        ca += step
+    return moved
+
+
+@numba.njit(cache=True)
+def _aligned(c, first, step):
+    """The first column >= ``c`` of the parity of ``first`` (step 2), or ``c`` (step 1)."""
+    return c + ((first - c) & 1) if step == 2 else c
+
+
+@numba.njit(
+    boolean(F2, F2, F2, _B2, int64[:], float64, float64, float64, int64, int64, int64, int64), cache=True
+)
+def _sweep(intact, loose, h, fixed, order, cell_m, tan_repose, tol_m, held_r0, held_r1, held_c0, held_c1):
+    """One sweep of loose flow over the whole array, in place on ``loose``; whether anything moved.
+    ``fixed`` (empty: none) marks cells that do not exchange, as does the held block."""
+    ny, nx = intact.shape
+    masked = fixed.shape[0] > 0
+    for r in range(ny):
+        for c in range(nx):
+            h[r, c] = intact[r, c] + loose[r, c]  # kept in step with the loose layer below
+    moved = False
+    for code in order:
+        g = _sub_sweep_geometry(code, ny, nx)
+        step, dr, dc = g[5], g[6], g[7]
+        drop = _repose_drop_m(code, cell_m, tan_repose)
+        for ra in range(g[0], g[1], g[2]):
+            rb = ra + dr
+            # Pairs with a held cell (first cell held, or its partner) are one span of columns
+            # (|dc| <= 1): cut it out of the row.
+            a_held = held_r0 <= ra < held_r1 and held_c0 < held_c1
+            b_held = held_r0 <= rb < held_r1 and held_c0 < held_c1
+            skip0 = min(held_c0 if a_held else nx, held_c0 - dc if b_held else nx)
+            skip1 = max(held_c1 if a_held else 0, held_c1 - dc if b_held else 0)
+            if skip0 >= skip1:
+                skip0 = skip1 = g[4]
+            moved |= _row_span(loose, h, fixed, masked, ra, rb, dc, g[3], min(skip0, g[4]), step, drop, tol_m)
+            if skip1 < g[4]:
+                start = _aligned(max(skip1, g[3]), g[3], step)
+                moved |= _row_span(loose, h, fixed, masked, ra, rb, dc, start, g[4], step, drop, tol_m)
+    return moved
+
+
+@numba.njit(_B2(), cache=True)
+def _no_mask():
+    """An empty mask: every cell movable."""
+    return np.zeros((0, 0), dtype=np.bool_)
+
+
+@numba.njit(
+    boolean(F2, F2, F2, int64[:], float64, float64, float64, int64, int64, int64, int64), cache=True
+)
+def sweep_window(intact, loose, h, order, cell_m, tan_repose, tol_m, held_r0, held_r1, held_c0, held_c1):
+    """One sweep of loose flow over a window, in place on ``loose``; whether anything moved.
+
+    An njit kernel for the sandbox's own kernels. ``intact``, ``loose``: ``(ny, nx)`` layers (m),
+    may be strided views; ``h``: scratch of at least ``(ny, nx)`` for the surface; ``order``: the 8
+    sub-sweep codes; the held block ``[held_r0, held_r1) x [held_c0, held_c1)`` (window indices,
+    empty if either range is) does not exchange (the plate's footprint).
+    """
+    ny, nx = intact.shape
+    return _sweep(
+        intact, loose, h[:ny, :nx], _no_mask(), order, cell_m, tan_repose, tol_m,
+        held_r0, held_r1, held_c0, held_c1,
+    )
+
+
+def relax_loose_sweep(
+    intact: np.ndarray,
+    loose: np.ndarray,
+    cell_m: float,
+    tan_repose: float,
+    order: np.ndarray,
+    movable: np.ndarray | None = None,
+    tol_m: float = 1e-6,
+    held: tuple[slice, slice] | None = None,
+) -> None:
+    """One sweep of loose flow, in place on ``loose``.
+
+    Args:
+        intact, loose: ``(ny, nx)`` layer arrays (m), may be views into bigger arrays.
+        cell_m: cell edge (m); tan_repose: tangent of the loose repose angle (-).
+        order: permutation of ``range(8)`` giving the sub-sweep order (direction*2 + parity).
+        movable: optional bool mask; pairs touching a False cell do not exchange (e.g. under the tool).
+        tol_m: dead band (m): excesses below it are left alone.
+        held: optional block ``(rows, cols)`` of cells that do not exchange, as ``movable`` False
+            there (the plate's footprint; a block is cheaper than a mask). Slices with steps of 1.
+    """
+    ny, nx = intact.shape
+    if ny < 1 or nx < 1:
+        return
+    r0, r1, c0, c1 = _block_bounds(held, ny, nx)
+    fixed = _NO_MASK if movable is None else ~np.asarray(movable, dtype=bool)
+    _sweep(
+        intact, loose, np.empty((ny, nx)), fixed, np.asarray(order, dtype=np.int64),
+        float(cell_m), float(tan_repose), float(tol_m), r0, r1, c0, c1,
+    )
+
+
+def _block_bounds(block: tuple[slice, slice] | None, ny: int, nx: int) -> tuple[int, int, int, int]:
+    """``(r0, r1, c0, c1)`` of a block of slices (steps of 1) of an ``(ny, nx)`` array; empty if None."""
+    if block is None:
+        return 0, 0, 0, 0
+    r0, r1, _ = block[0].indices(ny)
+    c0, c1, _ = block[1].indices(nx)
+    return r0, r1, c0, c1
+
