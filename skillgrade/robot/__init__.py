@@ -2,7 +2,6 @@
 
 from skillgrade.robot.angle_bounds import (
     THETA_CAP_RAD,
-    LinkClearance,
     ThetaMaxResult,
     ThetaMaxTable,
     theta_max,
@@ -16,6 +15,7 @@ from skillgrade.robot.force_estimation import (
 )
 from skillgrade.robot.ik import DlsIk, IkResult
 from skillgrade.robot.interface import ContactModel, JointState, RobotInterface, no_contact
+from skillgrade.robot.link_clearance import LinkClearance
 from skillgrade.robot.models import (
     ARM_NAMES,
     TOOL_FRAME,

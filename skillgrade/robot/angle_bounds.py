@@ -11,11 +11,7 @@ Algorithm 1 clamps the chosen angle to ``[theta_min, theta_max]`` computed at ``
   collision test of the link capsules (:mod:`skillgrade.robot.models`) against the height map:
   :func:`theta_max`, capped at the paper's arbitrary 60 deg.
 
-The collision test (:class:`LinkClearance`) is exact for the height map read as columns of
-material (each cell a box from the floor to its height): a capsule touches a column iff the
-distance from its segment to the box is below its radius; that distance is convex along the
-segment and is minimised by golden-section search, vectorised over the cells that a bounding test
-leaves. One :func:`theta_max` costs an IK solve and a collision test per bisection step (a few ms);
+The collision test is :class:`~skillgrade.robot.link_clearance.LinkClearance`. One :func:`theta_max` costs an IK solve and a collision test per bisection step (a few ms);
 within a pass the measured map is fixed (the paper updates it between iterations), so
 :class:`ThetaMaxTable` evaluates it once per pass at samples along the line and a control cycle
 reads it with :meth:`ThetaMaxTable.at` (a few us).
@@ -32,6 +28,7 @@ import numpy as np
 
 from skillgrade.robot.ik import DlsIk
 from skillgrade.robot.interpolation import interp, search_right
+from skillgrade.robot.link_clearance import LinkClearance
 from skillgrade.robot.models import ArmModel
 from skillgrade.world_model.heightmap import HeightMap
 from skillgrade.world_model.profile import Profile
@@ -39,8 +36,6 @@ from skillgrade.world_model.tool import ToolGeometry, ToolPose
 
 THETA_CAP_RAD = math.radians(60.0)
 """The paper's imposed maximum grading angle (Sec. V-B, Fig. 8f), rad."""
-
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
 def theta_min(
@@ -152,145 +147,6 @@ def _circle_crossing(ua: float, ha: float, ub: float, hb: float, radius: float) 
 #: A profile vertex closer than this (m) ahead of p_control is p_control's own point: its polar
 #: angle is round-off.
 _ON_P_CONTROL_M = 1e-9
-
-
-class LinkClearance:
-    """Collision test of an arm's capsules against the height map's material behind ``p_control``.
-
-    Args:
-        arm: the arm whose :attr:`~skillgrade.robot.models.ArmModel.capsules` are tested.
-        height_map: measured surface (box frame, rows y ascending).
-        margin_m: extra clearance required between capsules and material (m).
-    """
-
-    def __init__(self, arm: ArmModel, height_map: HeightMap, margin_m: float = 0.0) -> None:
-        self.arm = arm
-        self.height_map = height_map
-        self.margin_m = margin_m
-        grid = height_map.grid
-        self._xc = grid.x_centres_m
-        self._yc = grid.y_centres_m
-        self._half = grid.cell_m / 2
-
-    def touches(self, q: np.ndarray, behind_x_m: float) -> bool:
-        """Whether a capsule at ``q`` touches material in cells centred at x < ``behind_x_m``."""
-        z = self.height_map.z_m
-        for capsule, placement in zip(self.arm.capsules, self.arm.capsule_placements(q)):
-            axis = placement.rotation[:, 2] * capsule.half_length_m
-            a = placement.translation - axis
-            b = placement.translation + axis
-            r = capsule.radius_m + self.margin_m
-            if _segment_touches(a, b, r, behind_x_m, self._xc, self._yc, self._half, z):
-                return True
-        return False
-
-
-@numba.njit(cache=True)
-def _segment_touches(
-    a: np.ndarray, b: np.ndarray, r: float, behind_x_m: float,
-    xc: np.ndarray, yc: np.ndarray, half_cell: float, z: np.ndarray,
-) -> bool:
-    """Whether the capsule of radius ``r`` (m) around segment ``a``-``b`` (box frame, m) touches a
-    column of material (cell centres ``xc``, ``yc``, heights ``z``, m) centred at x < ``behind_x_m``.
-
-    Only the cells within the capsule's bounding box matter. Samples along the segment at most
-    r/2 apart bound each cell's distance from both sides (it is 1-Lipschitz): most cells are
-    decided by them, and only the undecided ones get the exact golden-section search. Compiled
-    from the numpy version (issue 12), operation for operation."""
-    lo0, lo1, lo2 = min(a[0], b[0]) - r, min(a[1], b[1]) - r, min(a[2], b[2]) - r
-    hi0, hi1 = max(a[0], b[0]) + r, max(a[1], b[1]) + r
-    x_max = min(hi0, behind_x_m)
-    c0, c1 = _span(xc, half_cell, lo0, x_max, behind_x_m)
-    r0, r1 = _span(yc, half_cell, lo1, hi1, math.inf)
-    if c0 > c1 or r0 > r1:
-        return False
-    d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
-    length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-    n = max(2, math.ceil(2.0 * length / r) + 1)
-    step = 1.0 / (n - 1)  # the samples t of np.linspace(0, 1, n): k * step, the last one 1
-    margin = 0.5 * length / (n - 1)
-    width = c1 - c0 + 1
-    undecided = np.empty((r1 - r0 + 1) * width, np.int64)  # cells by their index in the block
-    count = 0
-    for iy in range(r0, r1 + 1):
-        for ix in range(c0, c1 + 1):
-            h = z[iy, ix]
-            if h < lo2:
-                continue
-            centre = (xc[ix], yc[iy], 0.5 * h)
-            half = (half_cell, half_cell, 0.5 * h)
-            sampled = math.inf
-            for k in range(n):
-                t = 1.0 if k == n - 1 else k * step + 0.0
-                sampled = min(sampled, _point_box_distance(a, d0, d1, d2, t, centre, half))
-            if sampled < r:
-                return True
-            if sampled - margin < r:
-                undecided[count] = (iy - r0) * width + (ix - c0)
-                count += 1
-    for i in range(count):
-        iy, ix = r0 + undecided[i] // width, c0 + undecided[i] % width
-        h = z[iy, ix]
-        if _golden_distance(a, b, (xc[ix], yc[iy], 0.5 * h), (half_cell, half_cell, 0.5 * h)) < r:
-            return True
-    return False
-
-
-@numba.njit(cache=True, inline="always")  # a helper: compiled into its callers
-def _span(centres: np.ndarray, half_cell: float, lo: float, hi: float, below: float) -> tuple[int, int]:
-    """First and last index of the cells (centres ascending, m) overlapping [lo, hi] with their
-    centre below ``below`` (m); first > last if none."""
-    first, last = 0, -1
-    for i in range(centres.size):
-        c = centres[i]
-        if c + half_cell >= lo and c - half_cell <= hi and c < below:
-            if last < first:
-                first = i
-            last = i
-    return first, last
-
-
-@numba.njit(cache=True)
-def _point_box_distance(a, d0, d1, d2, t, centre, half) -> float:
-    """Distance (m) from the point ``a + t d`` of a segment to an axis-aligned box."""
-    g0 = max(abs(a[0] + t * d0 - centre[0]) - half[0], 0.0)
-    g1 = max(abs(a[1] + t * d1 - centre[1]) - half[1], 0.0)
-    g2 = max(abs(a[2] + t * d2 - centre[2]) - half[2], 0.0)
-    return math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
-
-
-@numba.njit(cache=True)
-def _golden_distance(a, b, centre, half) -> float:
-    """Distance (m) from segment ``a``-``b`` to an axis-aligned box (``centre``, ``half`` sizes).
-
-    The point-to-box distance is convex along the segment: golden-section search on t in [0, 1].
-    """
-    d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
-    lo, hi = 0.0, 1.0
-    t1 = hi - _GOLDEN * (hi - lo)
-    t2 = lo + _GOLDEN * (hi - lo)
-    f1 = _point_box_distance(a, d0, d1, d2, t1, centre, half)
-    f2 = _point_box_distance(a, d0, d1, d2, t2, centre, half)
-    for _ in range(30):  # interval shrinks to 0.618^30 ~ 5e-7 of the segment
-        if f1 < f2:
-            hi = t2
-        else:
-            lo = t1
-        t1 = hi - _GOLDEN * (hi - lo)
-        t2 = lo + _GOLDEN * (hi - lo)
-        f1 = _point_box_distance(a, d0, d1, d2, t1, centre, half)
-        f2 = _point_box_distance(a, d0, d1, d2, t2, centre, half)
-    ends = min(_point_box_distance(a, d0, d1, d2, 0.0, centre, half),
-               _point_box_distance(a, d0, d1, d2, 1.0, centre, half))
-    return min(min(f1, f2), ends)
-
-
-def _segment_box_distance(
-    a: np.ndarray, b: np.ndarray, centre: np.ndarray, half: np.ndarray
-) -> np.ndarray:
-    """Distance (m) from segment ``a``-``b`` to each axis-aligned box (rows of ``centre`` and
-    ``half`` sizes, m)."""
-    return np.array([_golden_distance(a, b, tuple(c), tuple(h)) for c, h in zip(centre, half)])
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,7 @@ from skillgrade.perception.camera_model import (
     CameraIntrinsics,
     CameraPose,
 )
-from skillgrade.sim import ray_march
+from skillgrade.sim import occluders, ray_march, stereo_check
 from skillgrade.world_model.heightmap import HeightMap
 
 _Z_REF_M = 1.0  # datasheet figures are quoted at 1 m
@@ -94,7 +94,7 @@ class Capsule:
         o_ab = float(oa @ ab)
         qc = float(oa @ oa) - o_ab**2 / ab2 - r * r if ab2 > 0 else 0.0
         oc2 = [float((origin - c) @ (origin - c)) - r * r for c in (a, b)]
-        ray_march.capsule_hits(t, dirs, *pixels, np.asarray(origin, float), a, b, ab, ab2, o_ab, oa, qc,
+        occluders.capsule_hits(t, dirs, *pixels, np.asarray(origin, float), a, b, ab, ab2, o_ab, oa, qc,
                                float(r), oc2[0], oc2[1])
 
 
@@ -119,7 +119,7 @@ class Box:
         r = np.asarray(self.rotation, float)
         o = (origin - np.asarray(self.centre_m, float)) @ r
         h = np.asarray(self.half_extents_m, float)
-        ray_march.box_hits(t, dirs, *pixels, np.ascontiguousarray(r), -h - o, h - o)
+        occluders.box_hits(t, dirs, *pixels, np.ascontiguousarray(r), -h - o, h - o)
 
 
 Occluder = Capsule | Box
@@ -297,7 +297,7 @@ class DepthCamera:
         """True where the point seen in the (left) image is also visible from the right camera.
 
         The right view is marched to coarse brackets only; a crossing is refined where its bracket
-        cannot decide the visibility test (:func:`skillgrade.sim.ray_march.seen_by_right`).
+        cannot decide the visibility test (:func:`skillgrade.sim.stereo_check.seen_by_right`).
         """
         right = self.pose.shifted(np.array([self.baseline_m, 0.0, 0.0]))
         dirs = self._box_rays(right)
@@ -311,7 +311,7 @@ class DepthCamera:
         g = hm.grid
         intr = self.intrinsics
         seen = np.empty(depth.shape, dtype=bool)
-        ray_march.seen_by_right(
+        stereo_check.seen_by_right(
             depth, self._rays_cam, self.pose.rotation, self.pose.position_m, right.rotation,
             right.position_m, intr.fx_px, intr.fy_px, intr.cx_px, intr.cy_px, t_surf, t_occ.reshape(-1),
             np.ascontiguousarray(hm.z_m, dtype=np.float32), bracket, dirs.reshape(-1, 3),

@@ -5,11 +5,11 @@ import pytest
 
 from skillgrade.robot.angle_bounds import (
     THETA_CAP_RAD,
-    LinkClearance,
     ThetaMaxTable,
     theta_max,
     theta_min,
 )
+from skillgrade.robot.link_clearance import LinkClearance
 from skillgrade.world_model.heightmap import GridSpec, HeightMap
 from skillgrade.world_model.profile import Profile
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
@@ -116,7 +116,7 @@ def test_table_reads_the_conservative_neighbour(gen3, gen3_ik):
 
 
 def test_segment_box_distance_matches_dense_sampling():
-    from skillgrade.robot.angle_bounds import _segment_box_distance
+    from skillgrade.robot.link_clearance import _segment_box_distance
 
     rng = np.random.default_rng(11)
     centre = rng.uniform(-0.1, 0.1, (200, 3))
@@ -131,7 +131,7 @@ def test_segment_box_distance_matches_dense_sampling():
 
 
 def test_link_clearance_agrees_with_a_brute_force_check(gen3, gen3_ik):
-    from skillgrade.robot.angle_bounds import _segment_box_distance
+    from skillgrade.robot.link_clearance import _segment_box_distance
 
     rng = np.random.default_rng(2)
     grid = GridSpec.covering(0.85, 0.66, 0.01)
@@ -193,7 +193,7 @@ def test_link_clearance_decides_as_the_numpy_reference(gen3, gen3_ik):
     """The compiled clearance test against the numpy one it replaced (issue 12), on rough maps
     with the arm at angles and positions around contact: every decision is the same, and so is
     every distance of the exact search (to the bit but for the order of a 3-term sum)."""
-    from skillgrade.robot.angle_bounds import _segment_box_distance
+    from skillgrade.robot.link_clearance import _segment_box_distance
     from tests.robot.clearance_reference import LinkClearanceReference, _segment_box_distance_reference
 
     rng = np.random.default_rng(21)
