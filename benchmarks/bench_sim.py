@@ -29,6 +29,7 @@ import numpy as np
 from skillgrade.perception.depth_to_heightmap import DepthToHeightMap
 from skillgrade.sim.camera import DepthCamera
 from skillgrade.sim.materials import PRESETS
+from skillgrade.sim.footprint import band, column
 from skillgrade.sim.loose_flow import sweep_window
 from skillgrade.sim.sandbox import SandBox
 from skillgrade.world_model.generators import natural_cubic_spline
@@ -154,9 +155,10 @@ def window_sweep_us(box: SandBox, pose: ToolPose, tool: ToolGeometry, repeats: i
     rows, cols = box._window(pose, tool)
     intact, loose = box.intact_m[rows, cols].copy(), box.loose_m[rows, cols].copy()
     scratch = np.empty_like(intact)
-    held_rows = box.grid.rows_in_band(pose.y_m, tool.width_m)
-    c_lo = int((pose.x_m - box.grid.origin_x_m) // box.grid.cell_m) - cols.start
-    c_hi = int((pose.x_m + tool.length_m * math.cos(pose.theta_rad) - box.grid.origin_x_m) // box.grid.cell_m) - cols.start
+    # The footprint as the sub-step finds it (sim/footprint.py).
+    held_rows = band(box.grid, pose.y_m, tool.width_m)
+    c_lo = column(box.grid, pose.x_m) - cols.start
+    c_hi = column(box.grid, pose.x_m + tool.length_m * math.cos(pose.theta_rad)) - cols.start
     order = np.random.default_rng(0).permutation(8)
     times = []
     start = loose.copy()
