@@ -76,13 +76,15 @@ class AngleCommand:
 class PassPlan:
     """One pass along the line: from ``x_start_m`` to ``x_end_m`` at ``y_m`` (m), the tool's
     edge tracking ``target`` (m): the desired profile for grading, a shallower one for finishing
-    skills."""
+    skills. ``yaw_rad`` (rad) is the plate's yaw, held through the pass (``ToolPose.psi_rad``;
+    0: square to the travel direction, the paper)."""
 
     iteration: int
     x_start_m: float
     x_end_m: float
     y_m: float
     target: Profile
+    yaw_rad: float = 0.0
 
 
 TOOL_STATE: Key[ToolState] = Key("/control/tool_state", ToolState, "measured tool pose and joints")

@@ -8,7 +8,13 @@ its own surface). Its pose during a pass is given by the control point and the g
 - the plate rises from ``p_control`` *towards the travel direction* at the grading angle
   ``theta`` above the horizontal: the point at distance ``s`` along the plate is
   ``p_control + s * (cos(theta), 0, sin(theta))`` for ``0 <= s <= length``;
-- the robot holds the plate on its upper face, whose normal is ``(-sin(theta), 0, cos(theta))``.
+- the robot holds the plate on its upper face, whose normal is ``(-sin(theta), 0, cos(theta))``;
+- the plate may be yawed by ``psi`` about the vertical through ``p_control`` (issue 15: side-casting,
+  a grader's blade angle). ``psi = 0`` is the paper's plate, square to the travel direction; a
+  positive ``psi`` turns the plate's horizontal normal from +x towards +y, so its edge runs along
+  ``(-sin psi, cos psi, 0)``, its end at +y trails behind and the material it casts aside goes to
+  +y, the left of +x travel. Every formula above holds in the plate's own vertical plane, the one
+  through ``p_control`` along ``(cos psi, sin psi, 0)``.
 
 This reading of Fig. 4 is the one that makes all of the paper's statements hold together: at a low
 angle the plate lies over the material *ahead* and would cut a desired profile rising in front of
@@ -59,20 +65,24 @@ class ToolPose:
     Attributes:
         x_m, y_m, z_m: position of ``p_control``, the centre of the trailing lower edge (m).
         theta_rad: grading angle, the plate's rise above the horizontal towards +x (rad).
+        psi_rad: yaw about the vertical (rad), 0 = square to the travel direction +x; positive
+            turns the plate's normal towards +y, casting material to +y (module docstring).
     """
 
     x_m: float
     y_m: float
     z_m: float
     theta_rad: float
+    psi_rad: float = 0.0
 
     def toward(self, other: ToolPose, fraction: float) -> ToolPose:
-        """The pose ``fraction`` (0..1) of the way to ``other``, linear in (x, y, z, theta)."""
+        """The pose ``fraction`` (0..1) of the way to ``other``, linear in (x, y, z, theta, psi)."""
         return ToolPose(
             self.x_m + fraction * (other.x_m - self.x_m),
             self.y_m + fraction * (other.y_m - self.y_m),
             self.z_m + fraction * (other.z_m - self.z_m),
             self.theta_rad + fraction * (other.theta_rad - self.theta_rad),
+            self.psi_rad + fraction * (other.psi_rad - self.psi_rad),
         )
 
     def along_plate(self, s_m: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -89,7 +99,8 @@ class ToolPose:
         """Height (m) of the plate's lower surface above each ``x_m``; +inf outside its footprint.
 
         The footprint along x is ``[x_control, x_control + length * cos(theta)]``; a plate at 90 deg
-        has a zero-length footprint at ``x_control``.
+        has a zero-length footprint at ``x_control``. This is the plate's own vertical plane: for a
+        yawed plate (``psi_rad != 0``) read ``x_m`` as the distance along its normal.
         """
         x = np.asarray(x_m, dtype=float)
         reach = geometry.length_m * math.cos(self.theta_rad)
