@@ -1,6 +1,9 @@
 """Speed of the sand simulator and the depth camera, and the force figures of a non-adaptive pass.
 
-Run: ``.venv/bin/python benchmarks/bench_sim.py [--rate-hz 50] [--frames 5]``
+Run: ``.venv/bin/python benchmarks/bench_sim.py [--rate-hz 50] [--frames 5] [--yaw 35]``
+
+``--yaw`` (deg) yaws the plate (issue 15, side-casting: positive casts to +y) for the whole pass;
+0, the default, is the paper's square plate.
 
 The pass is the emergent-magnitude check of issue 3: sand S2, a desired profile that is a natural
 cubic spline through 15 seeded random points over 60 cm centred in the 85 cm box (amplitude
@@ -29,8 +32,8 @@ import numpy as np
 from skillgrade.perception.depth_to_heightmap import DepthToHeightMap
 from skillgrade.sim.camera import DepthCamera
 from skillgrade.sim.materials import PRESETS
-from skillgrade.sim.footprint import band, column
-from skillgrade.sim.loose_flow import sweep_window_traced
+from skillgrade.sim.footprint import band, column, plate_spans
+from skillgrade.sim.loose_flow import sweep_window_traced, sweep_window_traced_held
 from skillgrade.sim.sandbox import SandBox
 from skillgrade.world_model.generators import natural_cubic_spline
 from skillgrade.world_model.heightmap import GridSpec
@@ -43,6 +46,7 @@ def main() -> None:
     ap.add_argument("--speed-mm-s", type=float, default=30.0)
     ap.add_argument("--frames", type=int, default=5)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--yaw", type=float, default=0.0, help="plate yaw (deg), held through the pass")
     ap.add_argument("--initial-rms-cm", type=float, default=5.5,
                     help="RMS of the flat initial surface above the desired profile (paper: 5.5)")
     args = ap.parse_args()
@@ -65,8 +69,9 @@ def main() -> None:
     dt = 1.0 / args.rate_hz
     v = args.speed_mm_s / 1000.0
     theta = math.radians(45.0)
+    psi = math.radians(args.yaw)
     t0 = time.perf_counter()
-    warm_up(grid, level, tool, dt, theta)
+    warm_up(grid, level, tool, dt, theta, psi)
     warm_s = time.perf_counter() - t0
     box = SandBox(PRESETS["S2"], grid, seed=0)
     box.fill(np.full(grid.shape, level))
@@ -78,14 +83,14 @@ def main() -> None:
     while x <= xk[-1]:
         z = float(natural_cubic_spline(xk, yk, np.array([x]))[0])
         t0 = time.perf_counter()
-        f = box.step(ToolPose(x, 0.33, z, theta), tool, dt)
+        f = box.step(ToolPose(x, 0.33, z, theta, psi), tool, dt)
         step_us.append((time.perf_counter() - t0) * 1e6)
         forces.append(f.magnitude_n)
         xs.append(x)
         piles.append(box.last_breakdown.pile_mass_kg)
         x += v * dt
     wall = time.perf_counter() - t_pass
-    sweep_us = window_sweep_us(box, ToolPose(x - v * dt, 0.33, z, theta), tool)
+    sweep_us = window_sweep_us(box, ToolPose(x - v * dt, 0.33, z, theta, psi), tool)
     sim = len(step_us) * dt
     t0 = time.perf_counter()
     box.end_pass()
@@ -109,7 +114,7 @@ def main() -> None:
     fm = np.array(forces)
     contact = fm[fm > 0]
     i_max = int(np.argmax(fm))
-    print(f"pass: S2, 45 deg fixed, {args.speed_mm_s:.0f} mm/s, {args.rate_hz:.0f} Hz steps, "
+    print(f"pass: S2, 45 deg fixed, yaw {args.yaw:g} deg, {args.speed_mm_s:.0f} mm/s, {args.rate_hz:.0f} Hz steps, "
           f"initial level {level * 100:.2f} cm ({args.initial_rms_cm} cm RMS above desired)")
     print(f"median physics step: {np.median(step_us):.0f} us ({len(step_us)} steps)")
     budget_us = 1e6 / (100 * args.rate_hz)
@@ -120,8 +125,10 @@ def main() -> None:
     print(f"end_pass full relaxation: {end_pass_s:.2f} s; mass relative error {mass_err:.1e}")
     print(f"force |F| in contact (N): median {np.median(contact):.1f}, p10 {np.percentile(contact, 10):.1f}, "
           f"p90 {np.percentile(contact, 90):.1f}, max {fm.max():.1f} at x = {xs[i_max]:.3f} m")
-    print(f"pile ahead of the tool at the end: {piles[-1]:.2f} kg (max {max(piles):.2f} kg)")
+    print(f"pile ahead of the tool at the end: {piles[-1]:.2f} kg (max {max(piles):.2f} kg); "
+          f"cast off the trailing end: {box.cast_volume_m3 * PRESETS['S2'].bulk_density_kg_m3:.2f} kg")
     print(json.dumps({
+        "yaw_deg": args.yaw,
         "pass_realtime_factor": round(sim / wall, 2),
         "step_rate_hz": args.rate_hz,
         "speed_mm_s": args.speed_mm_s,
@@ -139,21 +146,21 @@ def main() -> None:
     }))
 
 
-def warm_up(grid: GridSpec, level: float, tool: ToolGeometry, dt: float, theta: float) -> None:
+def warm_up(grid: GridSpec, level: float, tool: ToolGeometry, dt: float, theta: float, psi: float) -> None:
     """A few steps, a failure check and a relaxation on a throw-away box: every kernel of the pass
     compiled (cold numba cache) or loaded (warm) before anything is timed."""
     box = SandBox(PRESETS["S2"], grid, seed=1)
     box.fill(np.full(grid.shape, level))
     box.begin_pass(0)
     for k in range(12):
-        box.step(ToolPose(0.2 + 0.0006 * k, 0.33, level - 0.01, theta), tool, dt)
+        box.step(ToolPose(0.2 + 0.0006 * k, 0.33, level - 0.01, theta, psi), tool, dt)
     box.end_pass()
 
 
 def window_sweep_us(box: SandBox, pose: ToolPose, tool: ToolGeometry, repeats: int = 200) -> list[float]:
     """Wall time (us) of one loose-flow sweep of the tool window at ``pose``, footprint held, with
     the origin tags it carries (sim/tracer.py), on a copy of the box as the pass left it (the
-    sandbox runs it inside its sub-step call)."""
+    sandbox runs it inside its sub-step call). A yawed plate's footprint is held as a mask."""
     rows, cols = box._window(pose, tool)
     intact, loose = box.intact_m.copy(), box.loose_m.copy()
     tags = box.origin_tags.copy()
@@ -163,15 +170,31 @@ def window_sweep_us(box: SandBox, pose: ToolPose, tool: ToolGeometry, repeats: i
     c_lo = column(box.grid, pose.x_m) - cols.start
     c_hi = column(box.grid, pose.x_m + tool.length_m * math.cos(pose.theta_rad)) - cols.start
     order = np.random.default_rng(0).permutation(8)
+    held = np.zeros(box.grid.shape, dtype=bool)
+    r0, r1, first, last = plate_spans(box.grid, pose, tool.width_m, tool.length_m * math.cos(pose.theta_rad))
+    for i in range(r1 - r0):
+        held[r0 + i, first[i]:last[i] + 1] = True
+    # the window skewed along a yawed plate, as the sub-step sweeps it (sim/substep.py)
+    near = np.clip(np.arange(rows.start, rows.stop) - r0, 0, r1 - r0 - 1)
+    row_lo = np.maximum(first[near] - box._margin_cells - cols.start, 0).astype(np.int64)
+    row_hi = np.minimum(last[near] + 1 + box._ahead_cells - cols.start, cols.stop - cols.start).astype(np.int64)
+    inside = (np.arange(rows.start, rows.stop) >= r0) & (np.arange(rows.start, rows.stop) < r1)
+    hold_lo = np.where(inside, first[near] - cols.start, 0).astype(np.int64)
+    hold_hi = np.where(inside, last[near] + 1 - cols.start, 0).astype(np.int64)
     times = []
     start, start_tags = loose.copy(), tags.copy()
     for _ in range(repeats):
         loose[...] = start  # the same sweep every time, not one of a converging series
         tags[...] = start_tags
         t0 = time.perf_counter()
-        sweep_window_traced(intact[rows, cols], loose[rows, cols], tags, box.grid.x_centres_m, rows.start,
-                            cols.start, scratch, order, box.grid.cell_m, box._tan_repose, box.tol_m,
-                            held_rows.start - rows.start, held_rows.stop - rows.start, c_lo, c_hi + 1)
+        if pose.psi_rad == 0.0:
+            sweep_window_traced(intact[rows, cols], loose[rows, cols], tags, box.grid.x_centres_m, rows.start,
+                                cols.start, scratch, order, box.grid.cell_m, box._tan_repose, box.tol_m,
+                                held_rows.start - rows.start, held_rows.stop - rows.start, c_lo, c_hi + 1)
+        else:
+            sweep_window_traced_held(intact[rows, cols], loose[rows, cols], tags, box.grid.x_centres_m,
+                                     rows.start, cols.start, scratch, held[rows, cols], row_lo, row_hi, hold_lo, hold_hi, order,
+                                     box.grid.cell_m, box._tan_repose, box.tol_m)
         times.append((time.perf_counter() - t0) * 1e6)
     return times
 

@@ -8,6 +8,8 @@ state is saved lazily, when the step begins, and only the blocks of cells a step
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
@@ -114,6 +116,9 @@ class Revertible:
             # The heap ahead: each sub-step's deposit reaches at most a slack past the heap's front
             # or its front edge (plate_pass.deposit_rows), and the heap's front moves with it.
             reach = max(cols.stop, self._heap_end + 1) + n_sub * self._heap_slack_cells
+            if pose.psi_rad != 0.0 or (self._pose is not None and self._pose.psi_rad != 0.0):
+                # a yawed plate's rows reach that far past their own fronts, which lie up to its width apart
+                reach += math.ceil(tool.width_m / self.grid.cell_m)
             block = (rows, slice(cols.start, min(reach, self.grid.nx)))
         self._journal_block(block)
 

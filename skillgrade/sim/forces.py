@@ -137,20 +137,24 @@ def bekker_constants(material: Material) -> tuple[float, ...]:
 
 
 def plate_force_from_load(
-    normal_n: float, n_cells: int, theta_rad: float, cell_m: float, material: Material, travel_sign: float = 1.0
+    normal_n: float, n_cells: int, theta_rad: float, cell_m: float, material: Material, travel_sign: float = 1.0,
+    psi_rad: float = 0.0,
 ) -> tuple[ContactForce, float]:
     """The plate force (N) and contact area (m^2) of a normal load ``normal_n`` (N) over ``n_cells``
-    footprint cells: the pressure along ``(-sin, cos)``, sliding friction and adhesion against the
-    motion along the plate."""
+    footprint cells: the pressure along the underside's normal ``(-sin theta cos psi, -sin theta sin
+    psi, cos theta)`` (``psi_rad``: the plate's yaw, rad), sliding friction and adhesion against the
+    motion along x."""
     if n_cells == 0:
         return ContactForce(), 0.0
     area = n_cells * (cell_m * cell_m / max(math.cos(theta_rad), 1e-3))
     tan_d = math.tan(material.tool_friction_angle_rad)
     s, c = math.sin(theta_rad), math.cos(theta_rad)
     tangential = normal_n * tan_d + material.adhesion_pa * area
-    fx = -normal_n * s - travel_sign * tangential * c
     fz = normal_n * c - travel_sign * tangential * s
-    return ContactForce(fx, 0.0, fz), area
+    if psi_rad == 0.0:
+        return ContactForce(-normal_n * s - travel_sign * tangential * c, 0.0, fz), area
+    fx = -normal_n * s * math.cos(psi_rad) - travel_sign * tangential * c
+    return ContactForce(fx, -normal_n * s * math.sin(psi_rad), fz), area
 
 
 @numba.njit(cache=True)
@@ -345,3 +349,16 @@ def pile_rise(intact, loose, pre_pass, r0, r1, c0, c1, rise):
             r, c = r0 + i, c0 + j
             rise[i, j] = max((intact[r, c] + loose[r, c]) - pre_pass[r, c], 0.0)
     return block_sum(rise, 0, r1 - r0, 0, c1 - c0, np.empty(0))
+
+
+@numba.njit(cache=True)
+def pile_rise_rows(intact, loose, pre_pass, r0, first, ends, rise):
+    """:func:`pile_rise` row by row, for a yawed plate's footprint: row ``i`` from column
+    ``first[i]`` (its cutting edge) to ``ends[i]`` (exclusive) into ``rise[i, :]``, zero past it;
+    returns the sum (m x cells)."""
+    for i in range(first.size):
+        r = r0 + i
+        for j in range(ends[i] - first[i]):
+            c = first[i] + j
+            rise[i, j] = max((intact[r, c] + loose[r, c]) - pre_pass[r, c], 0.0)
+    return block_sum(rise, 0, rise.shape[0], 0, rise.shape[1], np.empty(0))

@@ -41,7 +41,9 @@ C3 = float64[:, :, ::1]  # the box's tags, whole (the sweeps index them with the
 F1 = float64[:]
 C1 = float64[::1]
 _B2 = boolean[:, :]
+I1 = int64[::1]
 _NO_MASK = np.zeros((0, 0), dtype=np.bool_)  # "every cell movable"
+_NO_BOUNDS = np.zeros(0, dtype=np.int64)  # "whole rows"
 
 
 @numba.njit(numba.types.UniTuple(int64, 8)(int64, int64, int64), cache=True)
@@ -88,20 +90,25 @@ def _aligned(c, first, step):
 
 @numba.njit(
     boolean(
-        F2, F2, C3, C1, int64, int64, F2, _B2, int64[:], float64, float64, float64, int64, int64, int64, int64
+        F2, F2, C3, C1, int64, int64, F2, _B2, int64[:], float64, float64, float64, int64, int64, int64, int64,
+        I1, I1, I1, I1,
     ),
     cache=True,
 )
 def _sweep(
     intact, loose, tags, x, r_off, c_off, h, fixed, order, cell_m, tan_repose, tol_m,
-    held_r0, held_r1, held_c0, held_c1,
+    held_r0, held_r1, held_c0, held_c1, row_lo, row_hi, hold_lo, hold_hi,
 ):
     """One sweep of loose flow over the whole array, in place on ``loose`` and on ``tags`` (empty:
     not traced), the arrays' cell ``(r, c)`` being the tags' ``(r_off + r, c_off + c)`` (``x``: the
     tags' columns' x, m); whether anything moved. ``fixed`` (empty: none) marks cells that do not
-    exchange, as does the held block."""
+    exchange, as does the held block. ``row_lo``, ``row_hi`` (empty: whole rows) bound each row's
+    columns, ``[row_lo[r], row_hi[r])``: a pair exchanges only with both cells inside (a window
+    skewed along a yawed plate, :func:`sweep_window_traced_held`); with them, ``hold_lo``,
+    ``hold_hi`` give each row's held span (the footprint's, in ``fixed`` too) in place of the block."""
     ny, nx = intact.shape
     masked = fixed.shape[0] > 0
+    bounded = row_lo.shape[0] > 0
     traced = tags.shape[0] > 0
     cells, flows = flow_log(ny, nx) if traced else flow_log(0, 0)
     for r in range(ny):
@@ -117,17 +124,33 @@ def _sweep(
             rb = ra + dr
             # Pairs with a held cell (first cell held, or its partner) are one span of columns
             # (|dc| <= 1): cut it out of the row, leaving the spans before and after it.
-            a_held = held_r0 <= ra < held_r1 and held_c0 < held_c1
-            b_held = held_r0 <= rb < held_r1 and held_c0 < held_c1
-            skip0 = min(held_c0 if a_held else nx, held_c0 - dc if b_held else nx)
-            skip1 = max(held_c1 if a_held else 0, held_c1 - dc if b_held else 0)
+            c_first, c_end = g[3], g[4]
+            row_masked = masked
+            if bounded:
+                # The row's own bounds and held span; two held spans that do not meet (a yawed
+                # footprint's corner) leave the cells between them to the mask.
+                c_first = _aligned(max(g[3], row_lo[ra], row_lo[rb] - dc), g[3], step)
+                c_end = min(g[4], row_hi[ra], row_hi[rb] - dc)
+                la, ha, lb, hb = hold_lo[ra], hold_hi[ra], hold_lo[rb] - dc, hold_hi[rb] - dc
+                a_held, b_held = la < ha, lb < hb
+                if a_held and b_held and max(la, lb) > min(ha, hb):
+                    a_held = b_held = False
+                else:
+                    row_masked = False
+                skip0 = min(la if a_held else nx, lb if b_held else nx)
+                skip1 = max(ha if a_held else 0, hb if b_held else 0)
+            else:
+                a_held = held_r0 <= ra < held_r1 and held_c0 < held_c1
+                b_held = held_r0 <= rb < held_r1 and held_c0 < held_c1
+                skip0 = min(held_c0 if a_held else nx, held_c0 - dc if b_held else nx)
+                skip1 = max(held_c1 if a_held else 0, held_c1 - dc if b_held else 0)
             if skip0 >= skip1:
-                skip0 = skip1 = g[4]
-            spans = ((g[3], min(skip0, g[4])), (_aligned(max(skip1, g[3]), g[3], step), g[4]))
+                skip0 = skip1 = c_end
+            spans = ((c_first, min(skip0, c_end)), (_aligned(max(skip1, c_first), g[3], step), c_end))
             for ca, c_to in spans:
                 while ca < c_to:
                     cb = ca + dc
-                    if not (masked and (fixed[ra, ca] or fixed[rb, cb])):
+                    if not (row_masked and (fixed[ra, ca] or fixed[rb, cb])):
                         t = _pair_flow_m(h[ra, ca], h[rb, cb], loose[ra, ca], loose[rb, cb], drop, tol_m)
                         if t != 0.0:
                             if traced:  # for the tags (tracer.carry_flows)
@@ -153,6 +176,12 @@ def _no_mask():
     return np.zeros((0, 0), dtype=np.bool_)
 
 
+@numba.njit(I1(), cache=True)
+def _no_bounds():
+    """No row bounds: whole rows."""
+    return np.zeros(0, dtype=np.int64)
+
+
 @numba.njit(C3(), cache=True)
 def _no_tags():
     """Empty tags: not traced."""
@@ -174,7 +203,7 @@ def sweep_window(intact, loose, h, order, cell_m, tan_repose, tol_m, held_r0, he
     ny, nx = intact.shape
     return _sweep(
         intact, loose, _no_tags(), np.zeros(0), 0, 0, h[:ny, :nx], _no_mask(), order, cell_m, tan_repose,
-        tol_m, held_r0, held_r1, held_c0, held_c1,
+        tol_m, held_r0, held_r1, held_c0, held_c1, _no_bounds(), _no_bounds(), _no_bounds(), _no_bounds(),
     )
 
 
@@ -191,7 +220,27 @@ def sweep_window_traced(
     ny, nx = intact.shape
     return _sweep(
         intact, loose, tags, x, wr0, wc0, h[:ny, :nx], _no_mask(), order, cell_m, tan_repose, tol_m,
-        held_r0, held_r1, held_c0, held_c1,
+        held_r0, held_r1, held_c0, held_c1, _no_bounds(), _no_bounds(), _no_bounds(), _no_bounds(),
+    )
+
+
+@numba.njit(
+    boolean(F2, F2, C3, C1, int64, int64, F2, _B2, I1, I1, I1, I1, int64[:], float64, float64, float64),
+    cache=True,
+)
+def sweep_window_traced_held(
+    intact, loose, tags, x, wr0, wc0, h, held, row_lo, row_hi, hold_lo, hold_hi, order, cell_m, tan_repose, tol_m
+):
+    """:func:`sweep_window_traced` for a yawed plate (issue 15): the cells of the mask ``held`` (the
+    window's shape) are held instead of a block, which would hold the cells beside the rotated
+    footprint too, and each window row ``r`` sweeps only its columns ``[row_lo[r], row_hi[r])``, a
+    window skewed along the plate as the square plate's is along its edge. ``hold_lo``, ``hold_hi``:
+    each window row's span of held cells (window columns, empty span where none), skipped as the
+    square plate's block is; the mask decides only where two rows' spans do not meet."""
+    ny, nx = intact.shape
+    return _sweep(
+        intact, loose, tags, x, wr0, wc0, h[:ny, :nx], held, order, cell_m, tan_repose, tol_m, 0, 0, 0, 0,
+        row_lo, row_hi, hold_lo, hold_hi,
     )
 
 
@@ -229,7 +278,7 @@ def relax_loose_sweep(
     x_m = NO_X if tags is None else np.ascontiguousarray(x_m, dtype=float)
     _sweep(
         intact, loose, whole, x_m, 0, 0, np.empty((ny, nx)), fixed, np.asarray(order, dtype=np.int64),
-        float(cell_m), float(tan_repose), float(tol_m), r0, r1, c0, c1,
+        float(cell_m), float(tan_repose), float(tol_m), r0, r1, c0, c1, _NO_BOUNDS, _NO_BOUNDS, _NO_BOUNDS, _NO_BOUNDS,
     )
     if tags is not None and whole is not tags:
         tags[...] = whole

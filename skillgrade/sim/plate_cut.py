@@ -61,9 +61,9 @@ TOUCH_TOL_M = 1e-9
 
 @numba.njit(cache=True)
 def cut_under_plate(
-    intact, loose, tags, peak, ref, plastic, dense, contact, touched, graded, graded_tags, pre_pass, xc,
-    wr0, wr1, wc0, wc1, pr0, pr1, pc0, pc1, r0, r1, c0, c1,
-    x, x_end, z, tan_theta, has_last, dz_last, dtan_last, conf_k, strain, depth_m,
+    intact, loose, tags, peak, ref, plastic, dense, contact, touched, graded, graded_tags, pre_pass, xc, yc,
+    wr0, wr1, wc0, wc1, pr0, pr1, pc0, pc1, r0, r1, first, last,
+    x, y, x_end, z, tan_theta, cos_psi, sin_psi, has_last, dz_last, dtan_last, conf_k, strain, depth_m,
     zp, pen, sink, vol_rows, moment_rows,
 ):
     """One sub-step's cut, in place on the box arrays; returns ``(cut depth at the edge (m), touching)``.
@@ -77,33 +77,44 @@ def cut_under_plate(
             edge left each graded cell (:mod:`skillgrade.sim.tracer`; ``tags`` empty: not traced).
         contact, touched, graded: ``(ny, nx)`` bool books (under the plate now; touched in this
             contact; graded this pass).
-        xc: cell centres along x (m).
+        xc, yc: cell centres along x and y (m).
         wr0, wr1, wc0, wc1: the tool window (rows, columns, end exclusive).
-        pr0, pr1, pc0, pc1: the previous footprint, where ``contact`` holds (ends exclusive; empty
-            after a lift).
-        r0, r1, c0, c1: the footprint block (rows end exclusive, ``c1`` the front column, inclusive).
-        x, x_end, z: the trailing edge's x and z and the front's x (m).
-        tan_theta: tangent of the plate angle (-).
+        pr0, pr1, pc0, pc1: the block bounding the previous footprint, where ``contact`` holds (ends
+            exclusive; empty after a lift).
+        r0, r1, first, last: the footprint: rows ``r0:r1`` and per row its first and last column,
+            inclusive (:func:`skillgrade.sim.footprint.plate_spans`; ``last`` is the front edge's).
+        x, y, x_end, z: the cutting edge's centre (x, y), the front's distance along the normal
+            plus ``x`` and the edge's height (m).
+        tan_theta: tangent of the plate angle (-); cos_psi, sin_psi: of its yaw (-).
         has_last, dz_last, dtan_last: whether a previous sub-step exists, the rise of the edge
             since it (m) and the change of ``tan_theta`` since it (-).
-        conf_k: slope of the confinement bound along x (-): tan(repose) - tan(theta), at least 0.
+        conf_k: slope of the confinement bound along the normal (-): tan(repose) - tan(theta), at least 0.
         strain: the volumetric strain loose material compacts by (-), bounding the compaction.
         depth_m: how deep under a cell its material compacts (m): the pressure bulb.
-        zp: out, underside height per footprint column (m), ``c1 - c0 + 1`` long.
-        pen: out, ``(r1 - r0, c1 - c0 + 1)`` confined penetration of the plate below the reference (m,
-            negative above it).
-        sink: out, the plastic sinkage of each footprint cell (m).
+        zp: out, ``(r1 - r0, max columns)`` underside height per footprint cell (m), the row's
+            ``j``-th cell being column ``first[i] + j``.
+        pen: out, like ``zp``: confined penetration of the plate below the reference (m, negative
+            above it, -1 past the row's last cell).
+        sink: out, the plastic sinkage of each footprint cell (m, 0 past the row's last cell).
         vol_rows: out, cut volume per footprint row (m x cells).
         moment_rows: out, first moment of the origin x of each row's cut (m^2 x cells).
+
+    The underside at a cell is the plate's height at the footprint point nearest the cell centre
+    along the plate's normal: its distance along the normal, ``(xc - x) cos psi + (yc - y) sin psi``,
+    clipped to the footprint. For a square plate (``sin_psi == 0``) that is ``xc`` clipped to
+    ``[x, x_end]``, computed as such, so that the square plate's arithmetic is the block's.
     """
     nrow = r1 - r0
-    ncol = c1 - c0 + 1
     traced = tags.shape[0] > 0
-    xs = np.empty(ncol)
-    for j in range(ncol):
-        xj = min(max(xc[c0 + j], x), x_end)
-        xs[j] = xj
-        zp[j] = max(z + (xj - x) * tan_theta, 0.0)
+    square = sin_psi == 0.0
+    xs = np.empty(zp.shape)  # the footprint point's distance along the normal, plus x (m)
+    for i in range(nrow):
+        for j in range(last[i] - first[i] + 1):
+            c = first[i] + j
+            xn = xc[c] if square else x + (xc[c] - x) * cos_psi + (yc[r0 + i] - y) * sin_psi
+            xj = min(max(xn, x), x_end)
+            xs[i, j] = xj
+            zp[i, j] = max(z + (xj - x) * tan_theta, 0.0)
 
     # Cells leaving the footprint: graded behind the trailing edge if the underside touched them
     # (a lifted plate leaves its pile beneath it dropped, not graded). The cells under the plate are
@@ -111,8 +122,9 @@ def cut_under_plate(
     # window); no other cell of the window is.
     for r in range(max(wr0, pr0), min(wr1, pr1)):
         for c in range(max(wc0, pc0), min(wc1, pc1)):
-            if contact[r, c] and not (r0 <= r < r1 and c0 <= c <= c1):
-                if touched[r, c] and xc[c] < x:
+            if contact[r, c] and not (r0 <= r < r1 and first[r - r0] <= c <= last[r - r0]):
+                behind = xc[c] < x if square else (xc[c] - x) * cos_psi + (yc[r] - y) * sin_psi < 0.0
+                if touched[r, c] and behind:
                     graded[r, c] = True
                     if traced:
                         for k in range(N_FIELDS):
@@ -122,16 +134,22 @@ def cut_under_plate(
 
     descending = False
     if has_last:
-        for j in range(ncol):
-            if -(dz_last + (xs[j] - x) * dtan_last) > 0:
-                descending = True
+        for i in range(nrow):
+            for j in range(last[i] - first[i] + 1):
+                if -(dz_last + (xs[i, j] - x) * dtan_last) > 0:
+                    descending = True
     touching_any = False
-    cut = np.empty(ncol)
+    cut = np.empty(zp.shape[1])
     for i in range(nrow):
         r = r0 + i
         moment_rows[i] = 0.0
+        ncol = last[i] - first[i] + 1
+        for j in range(ncol, zp.shape[1]):  # past the row's footprint: no contact
+            pen[i, j] = -1.0
+            sink[i, j] = 0.0
         for j in range(ncol):
-            c = c0 + j
+            c = first[i] + j
+            zpj = zp[i, j]
             h = intact[r, c] + loose[r, c]
             entering = not contact[r, c]
             contact[r, c] = True
@@ -144,18 +162,18 @@ def cut_under_plate(
                 # surface it had when it first came under it: the layer ahead is still there.
                 if not graded[r, c]:
                     peak[r, c] = min(h, pre_pass[r, c])
-                ref[r, c] = min(peak[r, c], zp[j])
-            touching = h >= zp[j] - TOUCH_TOL_M
+                ref[r, c] = min(peak[r, c], zpj)
+            touching = h >= zpj - TOUCH_TOL_M
             # Coming down onto material still under it compacts it: the reference rises by the
             # descent, never above the material (so a lift and a return reload the same sinkage).
             if descending and touching and not entering and h > ref[r, c]:
-                press = min(max(-(dz_last + (xs[j] - x) * dtan_last), 0.0), h - zp[j])
+                press = min(max(-(dz_last + (xs[i, j] - x) * dtan_last), 0.0), h - zpj)
                 ref[r, c] = min(ref[r, c] + press, h)
             if entering:
                 plastic[r, c] = 0.0
             # Pressed only below the repose line through the cutting edge: the confined penetration.
-            reach = min(ref[r, c] - zp[j], (xs[j] - x) * conf_k)
-            over = max(h - zp[j], 0.0)
+            reach = min(ref[r, c] - zpj, (xs[i, j] - x) * conf_k)
+            over = max(h - zpj, 0.0)
             # The plate going deeper than the plastic sinkage compacts what it finds, up to what the
             # column can lose (the loose layer by ``strain``, the intact material down to the
             # pressure bulb by the same strain); the rest of what stands above the plate is cut.
@@ -200,7 +218,9 @@ def cut_under_plate(
             cut[j] = from_loose + from_intact
         vol_rows[i] = pairwise_sum(cut, 0, ncol, 1)
 
+    # The depth the plate meets at each row's first cell: the cutting edge's, or for a yawed plate
+    # in the rows its trailing side crosses (past the edge's end), the side's underside there.
     edge = np.empty(nrow)
     for i in range(nrow):
-        edge[i] = max(peak[r0 + i, c0] - z, 0.0)
+        edge[i] = max(peak[r0 + i, first[i]] - (z if square else zp[i, 0]), 0.0)
     return pairwise_sum(edge, 0, nrow, 1) / nrow, touching_any

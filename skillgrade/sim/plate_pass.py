@@ -40,9 +40,12 @@ def deposit_ahead(
     past the front edge material may go, within the window. ``tags`` (optional, the window's
     ``(ny, nx, 6)``) gain the deposit as PUSHED of each row's first moment ``moment_m2`` (m^2 x cells)."""
     traced = tags is not None
+    n = rows.stop - rows.start
     deposit_rows(
-        intact, loose, tags if traced else NO_TAGS, rows.start, rows.stop, cols.start, cols.stop - 1,
-        loose.shape[1], np.asarray(plate_z_m, dtype=float), np.asarray(volume_m, dtype=float),
+        intact, loose, tags if traced else NO_TAGS, rows.start, rows.stop,
+        np.full(n, cols.start, dtype=np.int64), np.full(n, cols.stop - 1, dtype=np.int64), loose.shape[1],
+        np.ascontiguousarray(np.broadcast_to(np.asarray(plate_z_m, dtype=float), (n, cols.stop - cols.start))),
+        np.asarray(volume_m, dtype=float),
         np.asarray(moment_m2, dtype=float) if traced else np.zeros(len(volume_m)), cell_m, tan_repose,
         int(math.ceil(ahead_m / cell_m)),
     )
@@ -50,7 +53,8 @@ def deposit_ahead(
 
 @numba.njit(cache=True)
 def deposit_rows(
-    intact, loose, tags, r0, r1, c0, c1, window_end, plate_z_m, volume_m, moment_m2, cell_m, tan_repose, ahead_cells
+    intact, loose, tags, r0, r1, first, last, window_end, plate_z_m, volume_m, moment_m2, cell_m, tan_repose,
+    ahead_cells,
 ):
     """Put each row's cut volume in the free space ahead of its contact, in place on ``loose``;
     returns the furthest column it laid material in (-1: none).
@@ -59,10 +63,12 @@ def deposit_rows(
         intact, loose: ``(ny, nx)`` box layers (m), ``loose`` is written.
         tags: ``(ny, nx, 6)`` origin tags (empty: not traced): what is laid down is PUSHED, at the
             row's mean origin ``moment_m2 / volume_m``.
-        r0, r1, c0, c1: the plate's footprint block (rows end exclusive; ``c1``, inclusive, is
-            the front edge's column).
+        r0, r1, first, last: the plate's footprint: rows ``r0:r1`` and per row its first and last
+            column (inclusive; ``last`` is the front edge's,
+            :func:`skillgrade.sim.footprint.plate_spans`).
         window_end: first column material may not reach (the box's wall, or a window's edge).
-        plate_z_m: plate underside height (m) per footprint column.
+        plate_z_m: ``(r1 - r0, columns)`` plate underside height (m) per footprint cell, the row's
+            ``j``-th being column ``first[i] + j``.
         volume_m: cut volume per footprint row, as a height over one cell (m).
         moment_m2: first moment of each row's cut's origin x (m^2 over one cell).
         cell_m: cell edge (m); tan_repose: tangent of the loose repose angle (-).
@@ -75,37 +81,39 @@ def deposit_rows(
     volume (:func:`heap_apex`), so the heap is built at rest and its front never stands steeper
     than the repose angle. What still does not fit (the box's wall) goes to the last cell.
     """
-    ncol = c1 - c0 + 1
-    n_ahead = max(min(window_end - (c1 + 1), ahead_cells), 0)
-    total = ncol + n_ahead
-    room = np.empty(total)
-    fill = np.empty(total)
-    lows = np.empty(max(n_ahead, 1))
+    width = plate_z_m.shape[1] + max(ahead_cells, 0)
+    room = np.empty(width)
+    fill = np.empty(width)
+    lows = np.empty(max(ahead_cells, 1))
     traced = tags.shape[0] > 0
     drop = cell_m * tan_repose
     furthest = -1
     for i in range(r1 - r0):
         r = r0 + i
+        c0, c1 = first[i], last[i]
+        ncol = c1 - c0 + 1
+        n_ahead = max(min(window_end - (c1 + 1), ahead_cells), 0)
+        total = ncol + n_ahead
         origin = moment_m2[i] / volume_m[i] if volume_m[i] > 0.0 else 0.0
         # The gap under the plate, only ahead of the last column the plate touches in the row.
-        last = -1
+        touched = -1
         for j in range(ncol):
-            if intact[r, c0 + j] + loose[r, c0 + j] >= plate_z_m[j] - 1e-9:
-                last = j
+            if intact[r, c0 + j] + loose[r, c0 + j] >= plate_z_m[i, j] - 1e-9:
+                touched = j
         gaps = 0.0
         for j in range(ncol):
-            gap = max(plate_z_m[j] - (intact[r, c0 + j] + loose[r, c0 + j]), 0.0)
-            room[j] = gap if j > last else 0.0
+            gap = max(plate_z_m[i, j] - (intact[r, c0 + j] + loose[r, c0 + j]), 0.0)
+            room[j] = gap if j > touched else 0.0
             gaps += room[j]
         for k in range(n_ahead):
-            envelope = plate_z_m[ncol - 1] + ((k + 1) - 0.5) * drop
+            envelope = plate_z_m[i, ncol - 1] + ((k + 1) - 0.5) * drop
             c = c1 + 1 + k
             h = intact[r, c] + loose[r, c]
             room[ncol + k] = max(envelope - h, 0.0)
             lows[k] = h + k * drop  # where the front line from an apex A reaches this cell's surface
         rest_ahead = volume_m[i] - gaps
         if rest_ahead > 0.0 and n_ahead > 0:
-            apex = heap_apex(room[ncol:], lows[:n_ahead], rest_ahead, drop)
+            apex = heap_apex(room[ncol:total], lows[:n_ahead], rest_ahead, drop)
             for k in range(n_ahead):
                 room[ncol + k] = min(room[ncol + k], max(apex - lows[k], 0.0))
         # Nearest first: each cell takes what is left of the row's volume after the cells before.

@@ -46,6 +46,7 @@ step; it is for evaluation only.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -53,13 +54,14 @@ from skillgrade.sim.events import AccumulationRecord, EventThresholds, GroundTru
 from skillgrade.sim.forces import (
     ContactForce, ForceBreakdown, bekker_constants, plate_force_from_load, wedge_and_drag, wedge_length_factor,
 )
-from skillgrade.sim.footprint import band, column, tool_window
+from skillgrade.sim.footprint import plate_spans, tool_window
 from skillgrade.sim.materials import Material
 from skillgrade.sim.plate_pass import release_ahead
 from skillgrade.sim.intact_failure import fail_intact
 from skillgrade.sim.checkpoint import Revertible
 from skillgrade.sim.box_relax import Relaxation
 from skillgrade.sim.pile_settling import PileSettling
+from skillgrade.sim.side_cast import force_turn_rad, side_flow_per_advance, turned
 from skillgrade.sim.spill import new_changed_box
 from skillgrade.sim.substep import plate_substep
 from skillgrade.sim.tracer import new_tags
@@ -74,6 +76,11 @@ from skillgrade.world_model.tool import ToolGeometry, ToolPose
 #: of 56 deg against a 40 deg repose angle. Two x sub-sweeps after it relax those pairs (p95 40 deg);
 #: the exchange is symmetric, so no direction is favoured, and the pass's end relaxes everything.
 X_FINISH = (0, 1)
+
+#: Yaw (rad) below which the plate is square: at 1 mrad its ends stand 0.075 mm (3 % of a 2.5 mm
+#: cell) off square, less than the arm's tracking error, and the square plate's block arithmetic
+#: (bit for bit the one before issue 15) applies.
+YAW_SQUARE_RAD = 1e-3
 
 #: An empty block of cells ``(r0, r1, c0, c1)``.
 _NO_BLOCK = (0, 0, 0, 0)
@@ -124,6 +131,7 @@ class SandBox(Relaxation, PileSettling, Revertible):
         self._rng = np.random.default_rng(seed)
         self._tan_repose = math.tan(material.repose_angle_rad)
         self._xc = grid.x_centres_m
+        self._yc = np.ascontiguousarray(grid.y_centres_m, dtype=float)
         shape = grid.shape
         self._intact = np.zeros(shape)
         self._loose = np.zeros(shape)
@@ -141,6 +149,9 @@ class SandBox(Relaxation, PileSettling, Revertible):
         #: How far past the heap's front (or the window) a sub-step's deposit may reach, in cells: a
         #: sub-step moves the plate half a cell, its heap's front a few cells at most.
         self._heap_slack_cells = int(math.ceil(self.window_ahead_m / grid.cell_m))
+        # A yawed plate's window, skewed along it (sim/substep.py), in cells.
+        self._margin_cells = int(math.ceil(self.window_margin_m / grid.cell_m))
+        self._ahead_cells = int(math.ceil(self.window_ahead_m / grid.cell_m))
         self._heap_end = -1  # the furthest column this pass's heap reached
         self._slip = 0.0  # friction mobilised along x, in [-1, 1] (Janosi-Hanamoto, see step)
         self._bekker = bekker_constants(material)
@@ -157,6 +168,7 @@ class SandBox(Relaxation, PileSettling, Revertible):
         self.ground_truth = GroundTruthLog()
         self.added_volume_m3 = 0.0  # released into the box since the last fill (m^3)
         self.spilled_volume_m3 = 0.0  # spilled over the rim since the last fill (m^3): the spill ledger
+        self.cast_volume_m3 = 0.0  # cast off a yawed plate's trailing end since the last fill (m^3)
         self._spill_box = new_changed_box()
 
     # ------------------------------------------------------------------ state
@@ -179,6 +191,7 @@ class SandBox(Relaxation, PileSettling, Revertible):
         self._pre_pass[:] = z + loose
         self.added_volume_m3 = 0.0
         self.spilled_volume_m3 = 0.0
+        self.cast_volume_m3 = 0.0
         self.lift_tool()
 
     def release(self, pose: ToolPose, tool: ToolGeometry, volume_m3: float) -> None:
@@ -294,6 +307,8 @@ class SandBox(Relaxation, PileSettling, Revertible):
         """
         if dt_s < 0:
             raise ValueError("dt_s must not be negative")
+        if pose.psi_rad != 0.0 and abs(pose.psi_rad) < YAW_SQUARE_RAD:
+            pose = replace(pose, psi_rad=0.0)
         prev = self._pose
         dx = self.grid.cell_m
         if prev is None:
@@ -304,6 +319,7 @@ class SandBox(Relaxation, PileSettling, Revertible):
                 abs(pose.y_m - prev.y_m),
                 abs(pose.z_m - prev.z_m),
                 tool.length_m * abs(pose.theta_rad - prev.theta_rad),
+                tool.width_m / 2 * abs(pose.psi_rad - prev.psi_rad),
             )
             n_sub = max(1, int(math.ceil(travel / (0.5 * dx))))
         self._journal_step(pose, tool, n_sub)
@@ -313,14 +329,14 @@ class SandBox(Relaxation, PileSettling, Revertible):
         for k in range(1, n_sub + 1):
             advance = (pose.x_m - prev.x_m) / n_sub
             self._slip = min(max(self._slip + advance / self.material.shear_slip_m, -1.0), 1.0)
-            breakdown = self._substep(prev.toward(pose, k / n_sub), tool, self._slip)
+            breakdown = self._substep(prev.toward(pose, k / n_sub), tool, self._slip, advance)
         total = breakdown.total
         self._pose = pose
         self.time_s += dt_s
         if self._window_at_wall(pose, tool):
             self._spill()  # the wall ring: 2 (nx + ny) cells; only the window's cells changed
         if total.magnitude_n > 0:  # for the pass's ground truth
-            self._worked_rows = band(self.grid, pose.y_m, tool.width_m)
+            self._worked_rows = slice(self._footprint[0], self._footprint[1])
             self._worked_length_m = tool.length_m
         if self.time_s >= self._next_failure_s:
             self._fail_window(pose, tool)
@@ -336,16 +352,19 @@ class SandBox(Relaxation, PileSettling, Revertible):
     def _window(self, pose: ToolPose, tool: ToolGeometry) -> tuple[slice, slice]:
         return tool_window(self.grid, pose, tool, self.window_ahead_m, self.window_margin_m)
 
-    def _substep(self, pose: ToolPose, tool: ToolGeometry, slip: float) -> ForceBreakdown:
+    def _substep(self, pose: ToolPose, tool: ToolGeometry, slip: float, advance_m: float = 0.0) -> ForceBreakdown:
         """One sub-step at ``pose``; ``slip`` in [-1, 1] is the friction mobilised along x (+1: full
-        sliding friction against +x travel), the pile's drag only for positive slip."""
+        sliding friction against +x travel), the pile's drag only for positive slip; ``advance_m``
+        (m) the sub-step's advance along x, which moves a yawed plate's pile along it
+        (:mod:`skillgrade.sim.side_cast`)."""
         g = self.grid
         cell = g.cell_m
+        m = self.material
         theta = min(max(pose.theta_rad, 0.0), math.pi / 2)
+        psi = pose.psi_rad
         reach = tool.length_m * math.cos(theta)
-        rows = band(g, pose.y_m, tool.width_m)
-        c_lo = column(g, pose.x_m)
-        c_hi = column(g, pose.x_m + reach)
+        r0, r1, first_cols, last_cols = plate_spans(g, pose, tool.width_m, reach)
+        lateral = side_flow_per_advance(psi, m.tool_friction_angle_rad) * max(advance_m, 0.0)
         wr, wc = self._window(pose, tool)
         tan_theta = math.tan(min(theta, math.pi / 2 - 1e-9))
         last = self._sub_pose
@@ -361,27 +380,31 @@ class SandBox(Relaxation, PileSettling, Revertible):
         for k in range(self.relax_sweeps_per_substep):
             orders[k, :8] = self._order()
             orders[k, 8:] = X_FINISH
-        depth, touching, pile, normal, n_cells, over_wedge, beyond, heap_end = plate_substep(
+        front = int(last_cols.max())
+        depth, touching, pile, normal, n_cells, over_wedge, beyond, heap_end, cast = plate_substep(
             self._intact, self._loose, self._tags, self._peak, self._ref, self._plastic, self._dense,
             self._contact, self._touched,
-            self._graded, self._graded_tags, self._pre_pass, self._scratch, self._xc,
-            wr.start, wr.stop, wc.start, wc.stop, *self._footprint, rows.start, rows.stop, c_lo, c_hi,
-            pose.x_m, pose.x_m + reach, pose.z_m, tan_theta, last is not None, dz_last, dtan_last, conf_k,
-            self.material.compaction_strain, tool.length_m, orders, cell, self._tan_repose, self.tol_m,
-            max(self._heap_end, c_hi) - c_hi + self._heap_slack_cells,
+            self._graded, self._graded_tags, self._pre_pass, self._scratch, self._xc, self._yc,
+            wr.start, wr.stop, wc.start, wc.stop, *self._footprint, r0, r1, first_cols, last_cols,
+            pose.x_m, pose.y_m, pose.x_m + reach, pose.z_m, tan_theta, math.cos(psi), math.sin(psi),
+            last is not None, dz_last, dtan_last, conf_k,
+            m.compaction_strain, tool.length_m, orders, cell, self._tan_repose, self.tol_m,
+            max(self._heap_end, front) - int(last_cols.min()) + self._heap_slack_cells,
+            min(abs(lateral) / cell, 1.0), 1 if lateral >= 0 else -1, self._margin_cells, self._ahead_cells,
             max(math.cos(theta), 1e-3), tool.width_m, *self._bekker, self._wedge_k,
         )
-        self._footprint = (rows.start, rows.stop, c_lo, c_hi + 1)
+        self._footprint = (r0, r1, int(first_cols.min()), front + 1)
         self._heap_end = max(self._heap_end, heap_end)
-        m = self.material
+        self.cast_volume_m3 += cast * g.cell_area_m2
         pile_kg = pile * (m.bulk_density_kg_m3 * g.cell_area_m2)
-        plate, area = plate_force_from_load(normal, n_cells, theta, cell, m, slip)
+        plate, area = plate_force_from_load(normal, n_cells, theta, cell, m, slip, psi)
         in_contact = depth > 0 or touching  # pushing its pile counts too
-        wedge, drag = (
-            wedge_and_drag(theta, depth, over_wedge, beyond, cell, m, tool.width_m, max(slip, 0.0), tool.length_m)
-            if in_contact else (ContactForce(), ContactForce())
-        )
-        return ForceBreakdown(plate, wedge, drag, area, depth, pile_kg)
+        if not in_contact:
+            return ForceBreakdown(plate, ContactForce(), ContactForce(), area, depth, pile_kg)
+        swept = tool.width_m if psi == 0.0 else tool.width_m * math.cos(psi)  # the width it cuts
+        wedge, drag = wedge_and_drag(theta, depth, over_wedge, beyond, cell, m, swept, max(slip, 0.0), tool.length_m)
+        turn = force_turn_rad(psi, m.tool_friction_angle_rad)
+        return ForceBreakdown(plate, turned(wedge, turn), turned(drag, turn), area, depth, pile_kg)
 
     def _fail_window(self, pose: ToolPose, tool: ToolGeometry) -> None:
         win = self._window(pose, tool)

@@ -35,8 +35,10 @@ from skillgrade.world_model.tool import ToolGeometry, ToolPose
 class ReferenceSandBox(SandBox):
     """A sandbox whose plate sub-step is today's NumPy code."""
 
-    def _substep(self, pose: ToolPose, tool: ToolGeometry, slip: float) -> ForceBreakdown:
-        """The numpy sub-step of commit 92db362, with issue 14's plastic sinkage and compaction."""
+    def _substep(self, pose: ToolPose, tool: ToolGeometry, slip: float, advance_m: float = 0.0) -> ForceBreakdown:
+        """The numpy sub-step of commit 92db362, with issue 14's plastic sinkage and compaction: the
+        square plate only (a yawed one has its own oracles, ``tests/sim/reference/side_cast_ref.py``)."""
+        assert pose.psi_rad == 0.0, "the block oracle is the square plate's"
         g = self.grid
         cell = g.cell_m
         theta = min(max(pose.theta_rad, 0.0), math.pi / 2)

@@ -1,0 +1,167 @@
+"""Side-casting (issue 15): the law of :mod:`skillgrade.sim.side_cast`, its kernel against the NumPy
+oracle, the yawed footprint, and what a yawed pass does to the box."""
+
+import math
+
+import numpy as np
+import pytest
+
+from skillgrade.sim.footprint import plate_spans
+from skillgrade.sim.forces import ContactForce
+from skillgrade.sim.materials import PRESETS
+from skillgrade.sim.sandbox import YAW_SQUARE_RAD, SandBox
+from skillgrade.sim.side_cast import cast_along_plate, force_turn_rad, side_flow_per_advance, turned
+from skillgrade.world_model.heightmap import GridSpec
+from skillgrade.world_model.tool import ToolGeometry, ToolPose
+from tests.sim.reference.side_cast_ref import cast_ref, spans_ref
+
+DEG = math.pi / 180
+DELTA = 20 * DEG
+TOOL = ToolGeometry()
+GRID = GridSpec.covering(0.50, 0.50, 0.0025)
+Y0 = 0.25
+
+
+# ---------------------------------------------------------------- the law
+def test_no_side_flow_while_the_plate_holds_the_material():
+    """Coulomb: at or below the friction angle the cone holds the travel direction."""
+    for psi in (0.0, 5 * DEG, DELTA, -DELTA):
+        assert side_flow_per_advance(psi, DELTA) == 0.0
+        assert force_turn_rad(psi, DELTA) == 0.0
+
+
+def test_side_flow_grows_with_yaw_to_its_maximum_and_falls_with_friction():
+    yaws = np.radians(np.arange(21, 56))
+    k = np.array([side_flow_per_advance(p, DELTA) for p in yaws])
+    assert np.all(np.diff(k) > 0)  # up to 45 deg + delta / 2 = 55 deg
+    assert side_flow_per_advance(70 * DEG, DELTA) < side_flow_per_advance(55 * DEG, DELTA)
+    assert side_flow_per_advance(35 * DEG, 15 * DEG) > side_flow_per_advance(35 * DEG, 25 * DEG)
+    # the closed form at 35 deg: cos 35 sin 15 / cos 20
+    assert side_flow_per_advance(35 * DEG, DELTA) == pytest.approx(0.2256, abs=1e-4)
+
+
+def test_the_cast_side_follows_the_sign_of_the_yaw():
+    assert side_flow_per_advance(35 * DEG, DELTA) == -side_flow_per_advance(-35 * DEG, DELTA) > 0
+    f = turned(ContactForce(-10.0, 0.0, 3.0), force_turn_rad(35 * DEG, DELTA))
+    assert f.fy_n < 0 and f.fz_n == 3.0  # material cast to +y pushes the plate to -y
+    assert math.hypot(f.fx_n, f.fy_n) == pytest.approx(10.0)
+
+
+# ---------------------------------------------------------------- the footprint
+@pytest.mark.parametrize("psi_deg", [10.0, 35.0, -35.0, 60.0])
+def test_yawed_spans_match_the_sampled_rectangle(psi_deg):
+    pose = ToolPose(0.2013, Y0 + 0.0011, 0.05, 30 * DEG, psi_deg * DEG)
+    reach = TOOL.length_m * math.cos(pose.theta_rad)
+    r0, r1, first, last = plate_spans(GRID, pose, TOOL.width_m, reach)
+    ref = spans_ref(GRID, pose, TOOL.width_m, reach)
+    assert sorted(ref) == list(range(r0, r1))
+    for i, r in enumerate(range(r0, r1)):
+        assert abs(first[i] - ref[r][0]) <= 1 and abs(last[i] - ref[r][1]) <= 1  # sampling: a cell
+    # the plate's area, within a cell's border around it
+    cells = int((last - first + 1).sum())
+    area = TOOL.width_m * reach / GRID.cell_area_m2
+    assert area <= cells <= area + 2 * (TOOL.width_m + reach) / GRID.cell_m + 4
+
+
+def test_a_square_plate_keeps_its_block():
+    pose = ToolPose(0.2, Y0, 0.05, 30 * DEG)
+    r0, r1, first, last = plate_spans(GRID, pose, TOOL.width_m, 0.08)
+    assert len(set(first)) == 1 and len(set(last)) == 1
+
+
+# ---------------------------------------------------------------- the kernel
+@pytest.mark.parametrize("step", [1, -1])
+def test_the_cast_kernel_matches_its_numpy_oracle(step):
+    rng = np.random.default_rng(7)
+    shape = (40, 60)
+    intact = rng.uniform(0.05, 0.06, shape)
+    loose = rng.uniform(0.0, 0.01, shape) * (rng.uniform(size=shape) > 0.3)
+    pre = intact + rng.uniform(-0.004, 0.004, shape)
+    tags = rng.uniform(0.0, 1e-3, shape + (6,))
+    r0, r1 = 10, 30
+    last = np.sort(rng.integers(15, 30, r1 - r0))[::step].copy()
+    first = last - 8
+    want = cast_ref(loose, intact, tags, pre, r0, r1, first, last, 12, 0.3, step)
+    got_loose, got_tags = loose.copy(), tags.copy()
+    beside = cast_along_plate(intact, got_loose, got_tags, pre, r0, r1, first, last, 12, 0.3, step)
+    np.testing.assert_allclose(got_loose, want[0], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(got_tags, want[1], rtol=0, atol=1e-15)
+    assert beside == pytest.approx(want[2], abs=1e-15) and beside > 0
+    assert got_loose.sum() == pytest.approx(loose.sum(), abs=1e-12)  # only moved
+    assert np.all(got_loose >= 0)
+
+
+# ---------------------------------------------------------------- a pass
+def level_pass(psi_deg, material="S2", depth=0.03, x0=0.08, x1=0.28, level=0.10, speed=0.01, dt=0.05):
+    """A level cut at 45 deg; returns the box and its surface before."""
+    box = SandBox(PRESETS[material], GRID, 0.25, seed=0)
+    box.fill(level)
+    before = box.heights_m.copy()
+    box.begin_pass(0)
+    n = int(round((x1 - x0) / (speed * dt)))
+    forces = [box.step(ToolPose(x0 + k * speed * dt, Y0, level - depth, 45 * DEG, psi_deg * DEG), TOOL, dt)
+              for k in range(n + 1)]
+    box.end_pass()
+    return box, before, forces
+
+
+def sides(box, before, psi_deg=35.0):
+    """Material gained (m^3) beyond the band a plate yawed by ``psi_deg`` sweeps, on +y and -y."""
+    d = (box.heights_m - before) * GRID.cell_area_m2
+    half = TOOL.width_m / 2 * math.cos(abs(psi_deg) * DEG) + TOOL.length_m * math.cos(45 * DEG) * math.sin(abs(psi_deg) * DEG)
+    y = GRID.y_centres_m
+    return d[y > Y0 + half].sum(), d[y < Y0 - half].sum()
+
+
+@pytest.fixture(scope="module")
+def passes():
+    return {p: level_pass(p) for p in (0.0, 35.0, -35.0)}
+
+
+def test_a_yawed_pass_conserves_the_mass(passes):
+    for psi, (box, before, _) in passes.items():
+        m0 = before.sum() * GRID.cell_area_m2
+        assert abs(box.total_volume_m3() + box.spilled_volume_m3 - m0) <= 1e-9 * m0
+
+
+def test_the_windrow_lies_on_the_named_side_and_mirrors(passes):
+    left, right = sides(*passes[35.0][:2])
+    left_m, right_m = sides(*passes[-35.0][:2])
+    left_0, right_0 = sides(*passes[0.0][:2])  # the same band
+    assert left > 2 * right and right_m > 2 * left_m  # the cast side, either way
+    assert left > 2 * left_0 and right < right_0  # more than the square plate spills there, less opposite
+    assert left == pytest.approx(right_m, rel=0.05) and right == pytest.approx(left_m, rel=0.15)
+    assert passes[35.0][0].cast_volume_m3 > 0 and passes[0.0][0].cast_volume_m3 == 0
+
+
+def test_the_lateral_force_opposes_the_cast_side(passes):
+    fy = {p: np.mean([f.fy_n for f in fs[len(fs) // 2:]]) for p, (_, _, fs) in passes.items()}
+    assert fy[0.0] == 0.0
+    assert fy[35.0] < -1.0 and fy[-35.0] > 1.0
+    assert fy[35.0] == pytest.approx(-fy[-35.0], rel=0.05)
+
+
+def test_a_yaw_within_the_square_band_is_the_square_plate_bit_for_bit():
+    a, _, fa = level_pass(0.0, x1=0.12)
+    b, _, fb = level_pass(0.5 * YAW_SQUARE_RAD / DEG, x1=0.12)
+    assert np.array_equal(a.heights_m, b.heights_m)
+    assert [f.to_dict() for f in fa] == [f.to_dict() for f in fb]
+
+
+def test_a_small_yaw_is_close_to_the_square_plate():
+    """Continuity at the square band's edge: 2 mrad moves the plate's ends by 0.15 mm."""
+    a, before, fa = level_pass(0.0, x1=0.16)
+    b, _, fb = level_pass(2e-3 / DEG, x1=0.16)
+    cut_a = (before - a.heights_m)[(before - a.heights_m) > 0].sum()
+    cut_b = (before - b.heights_m)[(before - b.heights_m) > 0].sum()
+    assert cut_b == pytest.approx(cut_a, rel=0.03)
+    fx_a = np.mean([f.fx_n for f in fa[len(fa) // 2:]])
+    fx_b = np.mean([f.fx_n for f in fb[len(fb) // 2:]])
+    assert fx_b == pytest.approx(fx_a, rel=0.05)
+
+
+def test_the_cast_share_follows_the_law_against_yaw():
+    """What leaves the trailing end grows with the yaw past the friction angle, none below it."""
+    cast = {p: level_pass(p, x1=0.22)[0].cast_volume_m3 for p in (15.0, 30.0, 45.0)}
+    assert cast[15.0] == 0.0
+    assert 0 < cast[30.0] < cast[45.0]
