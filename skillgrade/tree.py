@@ -5,7 +5,7 @@
     task (Sequence, memory)
      |- setup (Sequence, memory)
      |   |- load world model          desired profile, empty history
-     |   |- reachable?                refuse the task before any motion
+     |   |- reachable?                refuse the task before any motion (every skill's angles, yaw)
      |   |- lift                      up to the safe height, clear of the material
      |   '- park                      arm out of the camera's view
      '- iterate until done (UntilDone)
@@ -29,7 +29,7 @@ most adequate skill).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import py_trees
 
@@ -102,12 +102,11 @@ def build_tree(
     """The root of ``task``'s tree on ``backend``."""
     registry = registry or default_registry()
     ctx = skill_context(task, backend)
-    angles = sorted({a for entry in task.skills for a in registry.get(entry.name).tool_angles_rad(entry.params)})
     setup = Sequence("setup", memory=True, children=[
         LoadWorldModel(task.desired_profile()),
-        CheckReachable(backend.arm, ctx.ik, ctx.line_y_m, tuple(angles)),
+        CheckReachable(backend.arm, ctx.ik, ctx.line_y_m, tool_attitudes(task, registry)),
         move_to("lift", ctx.robot, ctx.arm, ctx.ik, ctx.clock, ctx.dt_s, ctx.motion_limits,
-                lambda pose: ToolPose(pose.x_m, pose.y_m, max(pose.z_m, ctx.safe_height_m), pose.theta_rad)),
+                lambda pose: replace(pose, z_m=max(pose.z_m, ctx.safe_height_m))),
         move_to("park", ctx.robot, ctx.arm, ctx.ik, ctx.clock, ctx.dt_s, ctx.motion_limits,
                 lambda pose: ctx.park_pose),
     ])
@@ -141,6 +140,14 @@ def build_tree(
     return Sequence("task", memory=True, children=[setup, UntilDone(iteration)])
 
 
+def tool_attitudes(task: TaskBase, registry: SkillRegistry) -> tuple[tuple[float, float], ...]:
+    """The distinct ``(theta, psi)`` plate angles and yaws (rad) of every skill the task lists,
+    sorted: what setup checks the desired path's reachability at."""
+    return tuple(sorted({
+        attitude for entry in task.skills for attitude in registry.get(entry.name).tool_attitudes_rad(entry.params)
+    }))
+
+
 def _monitors(task: TaskBase, ctx: SkillContext) -> list[py_trees.behaviour.Behaviour]:
     monitors = [py_trees.behaviours.Success("no monitors")]
     spec = task.monitors
@@ -151,6 +158,6 @@ def _monitors(task: TaskBase, ctx: SkillContext) -> list[py_trees.behaviour.Beha
     return monitors[1:] or monitors
 
 
-#: Park pose: beside the box, outside the camera's view of the box (m), plate at 45 deg.
+#: Park pose: beside the box, outside the camera's view of the box (m), plate at 45 deg and square (yaw 0).
 PARK_OUTSIDE_M = 0.05
 PARK_ANGLE_RAD = 0.7853981633974483

@@ -1,4 +1,5 @@
 import json
+import re
 from pathlib import Path
 
 from skillgrade.cli import main
@@ -32,6 +33,10 @@ def test_skills_lists_parameters(capsys):
     assert main(["skills"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("grading:") and "insertion.force_limit = 30.0" in out
+    sections = {block.split(":")[0]: block for block in re.split(r"\n(?=\S)", out)}
+    for skill in ("grading", "smoothing", "plastering"):
+        assert "\n  yaw = 0.0  # plate yaw about the vertical (rad)" in sections[skill]
+        assert "\n  cast_side = 'left'  # where the cut material goes" in sections[skill]
 
 
 def test_preview_writes_plot_and_profiles(tmp_path, capsys):

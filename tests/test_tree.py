@@ -1,11 +1,19 @@
-"""The observe-assess-iterate loop ticked against the scripted fake world (paper Fig. 2)."""
+"""The observe-assess-iterate loop ticked against the scripted fake world (paper Fig. 2); setup's
+reachability check at the skills' angles and yaws."""
 
+import math
+
+import numpy as np
 import py_trees
 import pytest
 
-from skillgrade.tree import build_tree
+from skillgrade import tree
+from skillgrade.skills.registry import builtin_registry
+from skillgrade.task import parse_task
+from skillgrade.tree import build_tree, tool_attitudes
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess
+from tests.behaviours.helpers import YawLimitedIk
 from tests.fakes import fake_backend, scripted_task
 
 Status = py_trees.common.Status
@@ -72,3 +80,38 @@ def test_a_failing_sensor_fails_the_tree_with_its_reason():
     assert root.status == Status.FAILURE
     observe = next(n for n in root.iterate() if n.name == "observe")
     assert "camera unplugged" in observe.feedback_message
+
+
+# ------------------------------------------------------------------ side-casting yaws (issue 15)
+
+MIXED = """\
+name: mixed
+desired: {kind: flat, x_range: [0.2, 0.6], height: 0.1}
+initial: {kind: offset, pe: 2 cm}
+skills:
+  - grading: {yaw: 50 deg, cast_side: right}
+  - grading: {yaw: 50 deg, cast_side: right, run_in: 5 cm}
+  - smoothing: {angle: 5 deg}
+termination: {pe_objective: 2 mm, min_progress: 0.5 mm, max_iterations: 2}
+"""
+
+
+def test_setup_checks_each_skills_angles_at_its_own_yaw_once():
+    registry = builtin_registry()
+    attitudes = tool_attitudes(parse_task(MIXED, registry=registry), registry)
+    expected = [[5, 0], [45, -50], [60, -50]]  # not smoothing's 5 deg at grading's yaw
+    assert np.degrees(attitudes).round(6).tolist() == expected
+
+
+def test_a_yaw_the_arm_cannot_hold_is_refused_before_any_motion(monkeypatch):
+    registry = builtin_registry()
+    task = parse_task(MIXED, registry=registry)
+    monkeypatch.setattr(tree, "DlsIk", lambda arm: YawLimitedIk(arm, math.radians(40)))
+    backend, world = fake_backend(task)
+    root = build_tree(task, backend, registry)
+    root.tick_once()
+    assert root.status == Status.FAILURE
+    assert backend.clock.now_s() == 0.0 and world.measurements == 0
+    check = next(n for n in root.iterate() if n.name == "reachable?")
+    assert "at 45 deg, yaw 50 deg (casting right): path unreachable" in check.feedback_message
+    assert "at 5 deg:" not in check.feedback_message

@@ -59,7 +59,7 @@ class StartPass(py_trees.behaviour.Behaviour):
     ``target(desired, measured)`` gives the profile the tool's edge tracks in this pass; the pass
     starts ``run_in_m`` (m) before the profile's start and ends ``run_out_m`` (m) past its end
     (the target held level there), within ``[x_min_m, x_max_m]`` (m, where the plate stays clear
-    of the box walls).
+    of the box walls); the plate holds the yaw ``yaw_rad`` (rad, ``ToolPose.psi_rad``) through it.
     """
 
     def __init__(
@@ -70,6 +70,7 @@ class StartPass(py_trees.behaviour.Behaviour):
         run_out_m: float = 0.0,
         x_min_m: float = -float("inf"),
         x_max_m: float = float("inf"),
+        yaw_rad: float = 0.0,
         name: str = "start pass",
     ) -> None:
         super().__init__(name)
@@ -79,6 +80,7 @@ class StartPass(py_trees.behaviour.Behaviour):
         self.run_out_m = run_out_m
         self.x_min_m = x_min_m
         self.x_max_m = x_max_m
+        self.yaw_rad = yaw_rad
         self.board = BoardAccess(
             name, read=(wm.DESIRED_PROFILE, wm.MEASURED_PROFILE, wm.TASK_STATE), write=(keys.PASS_PLAN,)
         )
@@ -89,7 +91,7 @@ class StartPass(py_trees.behaviour.Behaviour):
         target = self.target(desired, self.board.get(wm.MEASURED_PROFILE))
         x_start = max(float(desired.x_m[0]) - self.run_in_m, self.x_min_m)
         x_end = min(float(desired.x_m[-1]) + self.run_out_m, self.x_max_m)
-        plan = keys.PassPlan(iteration, x_start, x_end, self.line_y_m, target)
+        plan = keys.PassPlan(iteration, x_start, x_end, self.line_y_m, target, self.yaw_rad)
         self.board.set(keys.PASS_PLAN, plan)
         return Status.SUCCESS
 

@@ -2,10 +2,13 @@
 before the robot moves).
 
 :class:`LoadWorldModel` writes the desired profile and an empty history; :class:`CheckReachable`
-refuses the task when the arm cannot hold the tool along the whole desired path.
+refuses the task when the arm cannot hold the tool along the whole desired path, at every plate
+angle and yaw the skills work at.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 import py_trees
@@ -45,25 +48,43 @@ class LoadWorldModel(py_trees.behaviour.Behaviour):
 
 
 class CheckReachable(py_trees.behaviour.Behaviour):
-    """FAILURE, naming the unreachable x ranges, when the tool cannot follow the desired profile
-    at the angles the skills may use; SUCCESS otherwise."""
+    """FAILURE, naming the unreachable x ranges and the angle and yaw, when the tool cannot follow
+    the desired profile at one of the ``(theta, psi)`` plate attitudes (rad) the skills may use
+    (:meth:`~skillgrade.skills.base.SkillDescription.tool_attitudes_rad`); SUCCESS otherwise."""
 
-    def __init__(self, arm: ArmModel, ik: DlsIk, line_y_m: float, angles_rad: tuple[float, ...], name: str = "reachable?") -> None:
+    def __init__(
+        self,
+        arm: ArmModel,
+        ik: DlsIk,
+        line_y_m: float,
+        attitudes_rad: tuple[tuple[float, float], ...],
+        name: str = "reachable?",
+    ) -> None:
         super().__init__(name)
         self.arm = arm
         self.ik = ik
         self.line_y_m = line_y_m
-        self.angles_rad = angles_rad
+        self.attitudes_rad = attitudes_rad
         self.board = BoardAccess(name, read=(wm.DESIRED_PROFILE,))
 
     def update(self) -> Status:
         desired = self.board.get(wm.DESIRED_PROFILE)
         x = np.arange(desired.x_m[0], desired.x_m[-1] + SPACING_M / 2, SPACING_M)
         problems = []
-        for theta in self.angles_rad:
+        for theta, psi in self.attitudes_rad:
             path = poses_along_x(x, desired.height_at(x), theta, self.line_y_m)
+            path = [replace(pose, psi_rad=psi) for pose in path]
             report = check_reachable(self.arm, path, ik=self.ik)
             if not report.reachable:
-                problems.append(f"at {np.degrees(theta):.0f} deg: {report.describe()}")
+                problems.append(f"at {describe_attitude(theta, psi)}: {report.describe()}")
         self.feedback_message = "; ".join(problems) or "path reachable"
         return Status.FAILURE if problems else Status.SUCCESS
+
+
+def describe_attitude(theta_rad: float, psi_rad: float) -> str:
+    """``45 deg`` for a square plate, ``45 deg, yaw 35 deg (casting left)`` for a yawed one."""
+    text = f"{np.degrees(theta_rad):.0f} deg"
+    if psi_rad == 0:
+        return text
+    side = "left" if psi_rad > 0 else "right"
+    return f"{text}, yaw {np.degrees(abs(psi_rad)):.0f} deg (casting {side})"

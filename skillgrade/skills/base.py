@@ -16,6 +16,8 @@ Its :class:`SkillDescription` says, without importing any behaviour code:
   II), if it has one;
 - ``tool_angles_rad``: the plate angles it works at (rad), whose reachability along the whole
   profile is checked before any motion;
+- ``tool_yaw_rad``: the plate's yaw through its passes (rad, ``ToolPose.psi_rad``; 0 = square to
+  the travel direction), at which those angles are checked;
 - ``removes_only``: it can only remove material, so a task whose skills all remove only needs the
   paper's Assumption 1 (initial material at or above the desired profile everywhere);
 - ``adds_only``: it can only add material (plastering), so a task whose skills all add only needs
@@ -97,6 +99,7 @@ class SkillDescription:
     preconditions: tuple[Precondition, ...] = field(default_factory=tuple)
     force_limit_n: Callable[[BaseModel], float] | None = None
     tool_angles_rad: Callable[[BaseModel], tuple[float, ...]] = lambda params: ()
+    tool_yaw_rad: Callable[[BaseModel], float] = lambda params: 0.0
     removes_only: bool = False
     adds_only: bool = False
     needs_dispenser: bool = False
@@ -119,6 +122,11 @@ class SkillDescription:
             if reason is not None:
                 reasons.append(f"{condition.name}: {reason}")
         return reasons
+
+    def tool_attitudes_rad(self, params: BaseModel) -> tuple[tuple[float, float], ...]:
+        """The ``(theta, psi)`` (rad) pairs of plate angle and yaw it works at with ``params``."""
+        yaw = self.tool_yaw_rad(params)
+        return tuple((theta, yaw) for theta in self.tool_angles_rad(params))
 
     def builder(self) -> Callable[..., Any]:
         """Import and return the function that builds this skill's subtree."""

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import py_trees
 
 from skillgrade.behaviours import keys
+from skillgrade.robot.ik import DlsIk
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess
 from skillgrade.world_model.profile import Profile
@@ -35,3 +38,23 @@ def flat(height_m: float) -> Profile:
 def tick(behaviour: py_trees.behaviour.Behaviour) -> py_trees.common.Status:
     behaviour.tick_once()
     return behaviour.status
+
+
+class YawLimitedIk:
+    """The real IK, except that poses yawed beyond ``limit_rad`` (rad) never converge, as for a
+    wrist that cannot turn the plate that far; it records the yaw of every pose it is asked to
+    solve (rad)."""
+
+    def __init__(self, arm, limit_rad: float) -> None:
+        self.ik = DlsIk(arm)
+        self.home_q = self.ik.home_q
+        self.limit_rad = limit_rad
+        self.yaws: list[float] = []
+
+    def solve(self, pose: ToolPose, **kwargs):
+        self.yaws.append(pose.psi_rad)
+        result = self.ik.solve(pose, **kwargs)
+        return replace(result, converged=result.converged and abs(pose.psi_rad) <= self.limit_rad)
+
+    def __getattr__(self, name):  # everything else (velocity_towards, ...) as the real IK
+        return getattr(self.ik, name)

@@ -14,6 +14,13 @@ def test_start_pass_covers_the_whole_profile_for_the_next_iteration():
     plan = BoardAccess("r", read=(keys.PASS_PLAN,)).get(keys.PASS_PLAN)
     assert (plan.iteration, plan.x_start_m, plan.x_end_m, plan.y_m) == (3, X[0], X[-1], 0.33)
     assert plan.target == flat(0.1)  # grading tracks the desired profile
+    assert plan.yaw_rad == 0.0  # square to the travel direction, the paper
+
+
+def test_the_plan_holds_the_skills_yaw():
+    board_with(desired_profile=flat(0.1), measured_profile=flat(0.13), state=TaskState())
+    tick(StartPass(line_y_m=0.33, yaw_rad=-0.4))
+    assert BoardAccess("r", read=(keys.PASS_PLAN,)).get(keys.PASS_PLAN).yaw_rad == -0.4
 
 
 def test_a_skill_chooses_the_profile_the_pass_tracks():

@@ -161,3 +161,28 @@ def test_a_mass_too_small_for_a_bed_as_wide_as_the_tool_is_refused_with_the_leas
     assert "narrower than the tool" in issue.message and "a bed as wide as the tool holds" in issue.message
     (issue,) = fill_issues(with_fill("{kind: bed, mass: 500 kg}"))
     assert issue.path == "sandbox.fill.mass" and "wider than the box" in issue.message
+
+
+# ------------------------------------------------------------------ side-casting (issue 15, item 3)
+
+
+def test_a_grading_yaw_in_human_units_and_its_side():
+    task = parse_task(BASE.replace("{grading: {}}", "{grading: {yaw: 35 deg, cast_side: right}}"))
+    assert task.skills[0].params.signed_yaw_rad == pytest.approx(-math.radians(35))
+    assert parse_task(BASE).skills[0].params.signed_yaw_rad == 0.0
+
+
+@pytest.mark.parametrize("block, field", [("{yaw: 70 deg}", "yaw"), ("{cast_side: behind}", "cast_side")])
+def test_a_yaw_out_of_range_or_an_unknown_side_is_refused_naming_the_field(block, field):
+    with pytest.raises(TaskFileError) as info:
+        parse_task(BASE.replace("{grading: {}}", f"{{smoothing: {block}}}"), "t.yaml")
+    (issue,) = info.value.issues
+    assert issue.path == f"skills[0].smoothing.{field}"
+
+
+def test_json_schema_documents_the_yaw_of_every_plate_skill():
+    defs = json_schema(builtin_registry())["$defs"]
+    for model in ("GradingParams", "SmoothingParams", "PlasteringParams"):
+        properties = defs[model]["properties"]
+        assert "deg" in properties["yaw"]["anyOf"][1]["pattern"] and "60 deg" in properties["yaw"]["description"]
+        assert properties["cast_side"]["enum"] == ["left", "right"]

@@ -11,6 +11,7 @@ from __future__ import annotations
 from skillgrade.skills.base import Precondition, SkillDescription, WorldSnapshot
 from skillgrade.skills.conditions import PE_ABOVE_OBJECTIVE
 from skillgrade.skills.grading.params import GradingParams
+from skillgrade.skills.side_cast import pass_yaw_rad
 from skillgrade.world_model.metrics import height_error
 
 #: Excess below this (m) is within the camera's accuracy (DESIGN §4: ~1.5 mm): nothing to grade.
@@ -38,6 +39,7 @@ GRADING = SkillDescription(
     implementation="skillgrade.skills.grading.tree:build_grading",
     force_limit_n=lambda params: params.insertion.force_limit,
     tool_angles_rad=_tool_angles,
+    tool_yaw_rad=pass_yaw_rad,
     removes_only=True,
     preconditions=(
         PE_ABOVE_OBJECTIVE,

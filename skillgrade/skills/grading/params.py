@@ -2,7 +2,9 @@
 
 - :class:`InsertionParams`: eq. (3)-(4) and Fig. 3, the force-regulated insertion setpoint;
 - :class:`AngleParams`: Algorithm 1 and Fig. 4, the cutting/smoothing tool angle;
-- :class:`SpeedParams`: Table I, progress-speed gain scheduling.
+- :class:`SpeedParams`: Table I, progress-speed gain scheduling;
+
+and, beyond the paper, the plate's yaw for side-casting (:mod:`skillgrade.skills.side_cast`, issue 15).
 
 The paper fixes F_lim (30 or 50 N), beta = 45 deg, the 60 deg angle cap and Table I; it calls its
 other values arbitrary (Sec. VI) and does not publish k, the dead-zone bound or dz_threshold. Our
@@ -17,6 +19,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from skillgrade.skills.base import StrictModel
+from skillgrade.skills.side_cast import SideCastParams
 from skillgrade.units import Angle, Force, Fraction, Gain, Length, Speed, Time
 
 
@@ -134,9 +137,9 @@ class SpeedParams(StrictModel):
         return self
 
 
-class GradingParams(StrictModel):
-    """The grading skill's parameter block: its three adaptation rules and the pass's run-in and
-    run-out."""
+class GradingParams(SideCastParams):
+    """The grading skill's parameter block: the plate's yaw and cast side (:class:`SideCastParams`;
+    default square, the paper), its three adaptation rules and the pass's run-in and run-out."""
 
     insertion: InsertionParams = InsertionParams()
     angle: AngleParams = AngleParams()

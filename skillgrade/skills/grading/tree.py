@@ -4,7 +4,7 @@
 tracks; grading tracks the desired profile, finishing skills a shallower one::
 
     grading (Sequence, memory)
-     |- start pass                 plan the pass over the whole profile and its target
+     |- start pass                 plan the pass over the whole profile, its target and the yaw
      |- approach (Sequence, memory)
      |   |- over the start         Ruckig trajectory to above the profile start
      |   |- tare force             zero the drifting force estimate, tool at rest in free air
@@ -17,6 +17,9 @@ tracks; grading tracks the desired profile, finishing skills a shallower one::
      '- retreat (Sequence, memory)
          |- lift                   straight up to the safe height
          '- park                   out of the camera's view, for the next observation
+
+The plate holds the pass's yaw (``PassPlan.yaw_rad``, the parameters' signed yaw; 0 = square, the
+paper) from the approach to the lift; it parks square.
 """
 
 from __future__ import annotations
@@ -92,7 +95,8 @@ def build_pass(
         memory=True,
         children=[
             StartPass(ctx.line_y_m, target, params.run_in, params.run_out,
-                      x_min_m=WALL_CLEARANCE_M, x_max_m=ctx.box_length_m - ctx.tool.length_m - WALL_CLEARANCE_M),
+                      x_min_m=WALL_CLEARANCE_M, x_max_m=ctx.box_length_m - ctx.tool.length_m - WALL_CLEARANCE_M,
+                      yaw_rad=params.signed_yaw_rad),
             *before_approach,
             Sequence("approach", memory=True, children=[
                 _move(ctx, "over the start", goals.over_start),
@@ -117,7 +121,8 @@ def _move(ctx: SkillContext, name: str, goal) -> py_trees.behaviour.Behaviour:
 
 
 class _Goals:
-    """Goal poses of the approach and retreat, chosen from the world model when each move starts."""
+    """Goal poses of the approach and retreat, chosen from the world model when each move starts;
+    each at the pass plan's yaw (rad)."""
 
     def __init__(self, ctx: SkillContext, params: GradingParams) -> None:
         self.ctx = ctx
@@ -127,7 +132,7 @@ class _Goals:
 
     def over_start(self, pose: ToolPose) -> ToolPose:
         plan = self.board.get(keys.PASS_PLAN)
-        return ToolPose(plan.x_start_m, plan.y_m, self.ctx.safe_height_m, self.start_angle_rad)
+        return ToolPose(plan.x_start_m, plan.y_m, self.ctx.safe_height_m, self.start_angle_rad, plan.yaw_rad)
 
     def onto_surface(self, pose: ToolPose) -> ToolPose:
         """Above the measured line at the pass start (m); where the camera's map does not reach the
@@ -138,7 +143,8 @@ class _Goals:
         surface = measured_height_at(line, plan.x_start_m)
         if surface is None:
             surface = float(line.z_m.max())
-        return ToolPose(plan.x_start_m, plan.y_m, surface + START_CLEARANCE_M, self.start_angle_rad)
+        return ToolPose(plan.x_start_m, plan.y_m, surface + START_CLEARANCE_M, self.start_angle_rad, plan.yaw_rad)
 
     def lift(self, pose: ToolPose) -> ToolPose:
-        return ToolPose(pose.x_m, pose.y_m, self.ctx.safe_height_m, pose.theta_rad)
+        yaw = self.board.get(keys.PASS_PLAN).yaw_rad
+        return ToolPose(pose.x_m, pose.y_m, self.ctx.safe_height_m, pose.theta_rad, yaw)

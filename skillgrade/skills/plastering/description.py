@@ -11,6 +11,7 @@ from __future__ import annotations
 from skillgrade.skills.base import Precondition, SkillDescription, WorldSnapshot
 from skillgrade.skills.conditions import PE_ABOVE_OBJECTIVE
 from skillgrade.skills.plastering.params import PlasteringParams
+from skillgrade.skills.side_cast import pass_yaw_rad
 from skillgrade.world_model.metrics import height_error
 
 
@@ -29,6 +30,7 @@ PLASTERING = SkillDescription(
     implementation="skillgrade.skills.plastering.tree:build_plastering",
     force_limit_n=lambda params: params.force_limit,
     tool_angles_rad=lambda params: (params.angle,),
+    tool_yaw_rad=pass_yaw_rad,
     adds_only=True,
     needs_dispenser=True,
     preconditions=(

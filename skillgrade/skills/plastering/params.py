@@ -12,12 +12,13 @@ import math
 
 from pydantic import Field
 
-from skillgrade.skills.base import StrictModel
+from skillgrade.skills.side_cast import SideCastParams
 from skillgrade.units import Angle, Force, Fraction, Length, Speed, Volume
 
 
-class PlasteringParams(StrictModel):
-    """The plastering skill's parameter block."""
+class PlasteringParams(SideCastParams):
+    """The plastering skill's parameter block; the plate square to the travel direction
+    unless ``yaw`` says otherwise (:class:`SideCastParams`)."""
 
     load: Volume = Field(0.001, gt=0, description="material loaded onto the tool before each pass (m^3)")
     angle: Angle = Field(math.radians(20), gt=0, lt=math.pi / 2, description="spreading angle of the plate (rad)")

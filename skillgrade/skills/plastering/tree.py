@@ -11,7 +11,8 @@
      '- retreat
 
 The rules: insertion adaptation as in grading (eq. 3-4), the plate fixed at the spreading angle,
-and a fixed progress speed (the release rule doses for that speed).
+and a fixed progress speed (the release rule doses for that speed). The plate is square to the
+travel direction unless the block's ``yaw`` turns it (:mod:`skillgrade.skills.side_cast`).
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ def build_plastering(params: PlasteringParams, ctx: SkillContext) -> py_trees.be
         insertion=InsertionParams(force_limit=params.force_limit),
         angle=AngleParams(mode="fixed", fixed_angle=params.angle),
         speed=SpeedParams(mode="fixed", fixed_speed=params.speed),
+        **params.side_cast_fields(),
     )
     return build_pass(
         rules, ctx, fill_target, name="plastering",

@@ -8,6 +8,7 @@ grading; it is meant for the last iterations, once PE is within its band.
 from __future__ import annotations
 
 from skillgrade.skills.base import Precondition, SkillDescription, WorldSnapshot
+from skillgrade.skills.side_cast import pass_yaw_rad
 from skillgrade.skills.smoothing.params import SmoothingParams
 from skillgrade.world_model.metrics import profile_error, roughness
 
@@ -36,6 +37,7 @@ SMOOTHING = SkillDescription(
     implementation="skillgrade.skills.smoothing.tree:build_smoothing",
     force_limit_n=lambda params: params.force_limit,
     tool_angles_rad=lambda params: (params.angle,),
+    tool_yaw_rad=pass_yaw_rad,
     removes_only=True,
     progress_metric="ra",
     preconditions=(

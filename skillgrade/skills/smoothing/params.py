@@ -12,12 +12,13 @@ import math
 
 from pydantic import Field
 
-from skillgrade.skills.base import StrictModel
+from skillgrade.skills.side_cast import SideCastParams
 from skillgrade.units import Angle, Force, Length, Speed
 
 
-class SmoothingParams(StrictModel):
-    """The smoothing skill's parameter block."""
+class SmoothingParams(SideCastParams):
+    """The smoothing skill's parameter block; the plate square to the travel direction
+    unless ``yaw`` says otherwise (:class:`SideCastParams`)."""
 
     angle: Angle = Field(math.radians(5), gt=0, lt=math.pi / 4, description="plate angle (rad), bounded below by theta_min")
     speed: Speed = Field(0.005, gt=0, description="progress speed (m/s); Table I's finishing speed")

@@ -1,15 +1,28 @@
 """The grading pass's approach goal: onto the measured line at the pass start, never onto a held
-end value where the camera's map does not reach (issue 14 item 6)."""
+end value where the camera's map does not reach (issue 14 item 6); the pass's yaw from the
+parameters to the plan and every goal of the approach and retreat but the park (issue 15)."""
+
+import math
+from dataclasses import replace
 
 import numpy as np
+import py_trees
 import pytest
 
 from skillgrade.behaviours import keys
+from skillgrade.behaviours.motion import FollowTrajectory
 from skillgrade.skills.grading.params import GradingParams
 from skillgrade.skills.grading.tree import START_CLEARANCE_M, _Goals
+from skillgrade.skills.registry import builtin_registry
+from skillgrade.task import parse_task
+from skillgrade.tree import build_tree
+from skillgrade.world_model.blackboard import BoardAccess
 from skillgrade.world_model.profile import Profile
 from skillgrade.world_model.tool import ToolPose
 from tests.behaviours.helpers import board_with
+from tests.fakes import fake_backend
+
+Status = py_trees.common.Status
 
 
 class Ctx:
@@ -33,3 +46,42 @@ def test_without_data_at_the_start_the_plate_stays_above_anything_seen():
     board_with(pass_plan=PLAN, measured_line=Profile(x, 0.12 + 0.03 * (x > 0.5)))
     goal = _Goals(Ctx(), GradingParams()).onto_surface(HERE)
     assert goal.z_m == pytest.approx(0.15 + START_CLEARANCE_M)
+
+
+# ------------------------------------------------------------------ the pass's yaw (issue 15)
+
+YAWED = """\
+name: yawed
+desired: {kind: flat, x_range: [0.2, 0.6], height: 0.1}
+initial: {kind: offset, pe: 2 cm}
+skills: [{grading: {yaw: 35 deg, cast_side: right}}]
+termination: {pe_objective: 2 mm, min_progress: 0.5 mm, max_iterations: 1}
+"""
+
+
+def test_goals_carry_the_plans_yaw():
+    board_with(pass_plan=replace(PLAN, yaw_rad=0.3), measured_line=Profile(DESIRED.x_m, DESIRED.z_m + 0.02))
+    goals = _Goals(Ctx(), GradingParams())
+    assert {goals.over_start(HERE).psi_rad, goals.onto_surface(HERE).psi_rad, goals.lift(HERE).psi_rad} == {0.3}
+
+
+def test_one_iteration_holds_the_yaw_from_the_approach_to_the_lift_and_parks_square():
+    registry = builtin_registry()
+    task = parse_task(YAWED, registry=registry)
+    backend, _ = fake_backend(task)
+    root = build_tree(task, backend, registry)
+    board = BoardAccess("reader", read=(keys.PASS_PLAN,))
+    yaws, ticks = [], 0
+    while root.status not in (Status.SUCCESS, Status.FAILURE) and ticks < 5000:
+        root.tick_once()
+        ticks += 1
+        if board.exists(keys.PASS_PLAN):
+            yaws.append(board.get(keys.PASS_PLAN).yaw_rad)
+    assert root.status == Status.SUCCESS and len(yaws) > 100
+    assert yaws == pytest.approx([-math.radians(35)] * len(yaws))  # every tick from the plan on
+    grading = next(node for node in root.iterate() if node.name == "grading")
+    goals = {node.name: node._goal for node in grading.iterate() if isinstance(node, FollowTrajectory)}
+    assert set(goals) == {"over the start: move", "onto the surface: move", "lift: move", "park: move"}
+    for name in ("over the start: move", "onto the surface: move", "lift: move"):
+        assert goals[name].psi_rad == pytest.approx(-math.radians(35)), name
+    assert goals["park: move"].psi_rad == 0.0

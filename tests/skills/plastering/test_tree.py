@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from skillgrade.behaviours.dispense import CloseFeeder, ReleaseRule, Reload
-from skillgrade.behaviours.grading_pass import fill_target
+from skillgrade.behaviours.grading_pass import StartPass, fill_target
 from skillgrade.behaviours.speed import SpeedRule
 from skillgrade.sim.dispenser import SimulatedDispenser
 from skillgrade.skills.plastering.params import PlasteringParams
@@ -43,3 +43,10 @@ def test_the_pass_reloads_releases_every_cycle_after_the_speed_rule_and_closes_t
 def test_refuses_a_tool_without_dispenser():
     with pytest.raises(ValueError, match="dispenser"):
         build_plastering(PlasteringParams(), context(None))
+
+
+def test_the_pass_holds_the_blocks_yaw_square_by_default():
+    ctx = context(SimulatedDispenser(0.002, 5e-5))
+    for params, yaw in ((PlasteringParams(), 0.0), (PlasteringParams(yaw="15 deg"), np.radians(15))):
+        (start,) = [node for node in build_plastering(params, ctx).iterate() if isinstance(node, StartPass)]
+        assert start.yaw_rad == pytest.approx(yaw)

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from skillgrade.skills.smoothing.params import SmoothingParams
 from skillgrade.behaviours.grading_pass import below_surface
@@ -37,3 +38,16 @@ def test_bridged_target_rides_the_mean_surface_over_bumps_shorter_than_the_plate
     inner = (X > 0.26) & (X < 0.59)
     assert np.ptp(target.z_m[inner]) < 0.2e-3  # the bumps are not copied into the target
     assert np.allclose(target.z_m[inner], 0.098, atol=0.2e-3)
+
+
+def test_the_pass_holds_the_blocks_yaw_square_by_default():
+    from skillgrade.behaviours.grading_pass import StartPass
+    from tests.fakes import fake_backend, scripted_task
+    from skillgrade.tree import skill_context
+
+    task, _, _ = scripted_task(0.5)
+    backend, _ = fake_backend(task)
+    ctx = skill_context(task, backend)
+    for params, yaw in ((SmoothingParams(), 0.0), (SmoothingParams(yaw="25 deg", cast_side="right"), -np.radians(25))):
+        (start,) = [node for node in build_smoothing(params, ctx).iterate() if isinstance(node, StartPass)]
+        assert start.yaw_rad == pytest.approx(yaw)
