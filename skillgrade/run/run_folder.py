@@ -9,7 +9,8 @@ folder with every completed iteration and its stop reason::
       summary.json                 per-iteration records, final figures, events, stop reason
       profiles/iteration_NN.csv    x_m, z_m of the measured profile (00 = initial), desired_m
       telemetry/iteration_NN.csv   one row per control cycle (t, x, z, setpoint, theta, ...)
-      plots/*.png                  Fig. 5, 6, 8 analogues
+      heightmaps/iteration_NN.npz  the observed height map (00 = initial; :mod:`.height_maps`)
+      plots/*.png                  Fig. 5, 6, 8 analogues, cross-sections across the track
 """
 
 from __future__ import annotations
@@ -22,14 +23,18 @@ from typing import Any
 
 import numpy as np
 
+from skillgrade.run.height_maps import SavedHeightMap, height_map_bytes
 
-def write_atomic(path: Path, text: str) -> Path:
-    """Write ``text`` to ``path`` so that readers see the old file or the new one, never a part."""
+
+def write_atomic(path: Path, content: str | bytes) -> Path:
+    """Write ``content`` (text, or bytes as they are) to ``path`` so that readers see the old file
+    or the new one, never a part."""
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(text)
+        binary = isinstance(content, bytes)
+        with os.fdopen(handle, "wb" if binary else "w", encoding=None if binary else "utf-8") as stream:
+            stream.write(content)
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
@@ -69,7 +74,7 @@ def read_csv(path: Path) -> dict[str, np.ndarray]:
 
 #: What a run writes; an earlier run's copies are removed when a new run starts in the folder.
 RUN_FILES = ("task.yaml", "summary.json")
-RUN_FOLDERS = ("profiles", "telemetry", "plots")
+RUN_FOLDERS = ("profiles", "telemetry", "heightmaps", "plots")
 
 
 class RunFolder:
@@ -97,6 +102,9 @@ class RunFolder:
 
     def write_telemetry(self, iteration: int, columns: dict[str, np.ndarray]) -> Path:
         return write_atomic(self.root / "telemetry" / f"iteration_{iteration:02d}.csv", csv_text(columns))
+
+    def write_height_map(self, iteration: int, saved: SavedHeightMap) -> Path:
+        return write_atomic(self.root / "heightmaps" / f"iteration_{iteration:02d}.npz", height_map_bytes(saved))
 
     def write_summary(self, summary: dict[str, Any]) -> Path:
         return write_atomic(self.root / "summary.json", json.dumps(summary, indent=2, default=_plain) + "\n")

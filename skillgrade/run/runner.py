@@ -2,7 +2,7 @@
 
 :class:`Runner` builds the tree for a task on a backend and ticks it, one tick per control cycle
 while the arm moves, until the tree finishes. After every tick it records telemetry; whenever the
-assessment closes an iteration it writes that iteration's profile and telemetry, rewrites
+assessment closes an iteration it writes that iteration's profile, height map and telemetry, rewrites
 ``summary.json`` and prints one line. Ctrl-C and SIGTERM stop the loop between ticks (the arm is
 commanded to stop) with ``stop_reason: interrupted``; an exception or a failing behaviour stops it
 with ``error``; in every case the summary and plots of what was completed are written.
@@ -22,6 +22,7 @@ from typing import Any
 
 import py_trees
 
+from skillgrade.run.height_maps import SavedHeightMap
 from skillgrade.run.run_folder import RunFolder
 from skillgrade.run.summary import SummaryBuilder
 from skillgrade.run.telemetry import TelemetryRecorder, motion_phase
@@ -88,7 +89,8 @@ class Runner:
         self.root = build_tree(task, backend, registry)
         self.recorder = TelemetryRecorder()
         self.board = BoardAccess(
-            "runner", read=(wm.TASK_STATE, wm.HISTORY, wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.EVENTS)
+            "runner",
+            read=(wm.TASK_STATE, wm.HISTORY, wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.EVENTS, wm.MEASURED_HEIGHT_MAP),
         )
         self.summary = SummaryBuilder(task, self.board)
         self._written = -1  # highest iteration whose files are written (0 = initial observation)
@@ -161,6 +163,7 @@ class Runner:
             iteration = self._written + 1
             measured = self.board.get(wm.MEASURED_PROFILE)
             self.folder.write_profile(iteration, measured.x_m, measured.z_m, desired.z_m)
+            self._write_height_map(iteration)
             self.summary.add_profile(iteration, measured)
             if iteration == 0:
                 self.echo(self.summary.initial_line(state.pe_history_m[0]))
@@ -169,6 +172,12 @@ class Runner:
                 self.echo(self.summary.iteration_line(history[iteration - 1]))
             self._written = iteration
             self.folder.write_summary(self.summary.partial())
+
+    def _write_height_map(self, iteration: int) -> None:
+        if self.board.exists(wm.MEASURED_HEIGHT_MAP):
+            saved = SavedHeightMap(self.board.get(wm.MEASURED_HEIGHT_MAP), self.task.sandbox.grading_line_y_m,
+                                   self.task.tool_geometry().width_m)
+            self.folder.write_height_map(iteration, saved)
 
     def _stop_robot(self) -> None:
         """Halt the arm and close the tool's feeder: nothing may keep moving or falling."""

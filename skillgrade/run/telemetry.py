@@ -5,7 +5,9 @@ on the simulator, the true contact force beside the estimate. Nothing in the tre
 Columns: ``t_s``, ``phase`` (approach, pass, retreat), ``x_m``, ``z_m``, ``theta_rad``,
 ``z_setpoint_m``, ``theta_target_rad``, ``progress_speed_m_s``, ``alpha``, ``zone``,
 ``force_estimated_n``, ``force_true_n``, ``release_rate_m3_s`` (the tool's dispenser, for additive
-skills) (NaN where not applicable).
+skills), ``psi_rad`` (the measured plate yaw about the vertical, ``ToolPose.psi_rad``) and
+``psi_target_rad`` (the yaw the pass plan holds, ``PassPlan.yaw_rad``) (NaN where not applicable:
+the targets and rule outputs during the pass only).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from skillgrade.world_model.blackboard import BoardAccess
 COLUMNS = (
     "t_s", "phase", "x_m", "z_m", "theta_rad", "z_setpoint_m", "theta_target_rad",
     "progress_speed_m_s", "alpha", "zone", "force_estimated_n", "force_true_n", "release_rate_m3_s",
+    "psi_rad", "psi_target_rad",
 )
 PHASES = ("approach", "pass", "retreat")
 NAN = math.nan
@@ -41,7 +44,8 @@ class TelemetryRecorder:
     def __init__(self) -> None:
         self.board = BoardAccess(
             "telemetry",
-            read=(keys.TOOL_STATE, keys.FORCE, keys.INSERTION, keys.ANGLE, keys.PROGRESS_SPEED, keys.RELEASE_RATE),
+            read=(keys.TOOL_STATE, keys.FORCE, keys.INSERTION, keys.ANGLE, keys.PROGRESS_SPEED, keys.RELEASE_RATE,
+                  keys.PASS_PLAN),
         )
         self._rows: list[tuple] = []
         self._last_t = NAN
@@ -55,10 +59,11 @@ class TelemetryRecorder:
             return  # no new control cycle since the last row
         self._last_t = state.t_s
         in_pass = phase == "pass"
-        insertion = self.board.get(keys.INSERTION) if in_pass and self.board.exists(keys.INSERTION) else None
-        angle = self.board.get(keys.ANGLE) if in_pass and self.board.exists(keys.ANGLE) else None
-        speed = self.board.get(keys.PROGRESS_SPEED) if in_pass and self.board.exists(keys.PROGRESS_SPEED) else NAN
-        release = self.board.get(keys.RELEASE_RATE) if self.board.exists(keys.RELEASE_RATE) else NAN
+        insertion = self._read(keys.INSERTION, in_pass, None)
+        angle = self._read(keys.ANGLE, in_pass, None)
+        speed = self._read(keys.PROGRESS_SPEED, in_pass, NAN)
+        release = self._read(keys.RELEASE_RATE, True, NAN)
+        plan = self._read(keys.PASS_PLAN, in_pass, None)
         pose = state.pose
         self._rows.append((
             state.t_s, phase, pose.x_m, pose.z_m, pose.theta_rad,
@@ -70,7 +75,13 @@ class TelemetryRecorder:
             self.board.get(keys.FORCE).magnitude_n,
             true_force_n,
             release,
+            pose.psi_rad,
+            plan.yaw_rad if plan else NAN,
         ))
+
+    def _read(self, key, wanted: bool, default):
+        """``key``'s value if ``wanted`` and written, else ``default``."""
+        return self.board.get(key) if wanted and self.board.exists(key) else default
 
     def take(self) -> dict[str, list]:
         """The recorded columns since the last call."""

@@ -1,13 +1,18 @@
 """The runner against the scripted fake world: run folder, summary, and stops of every kind."""
 
 import json
+import math
 import os
 import signal
 
+import numpy as np
 import pytest
 
+from skillgrade.run.height_maps import read_height_map
 from skillgrade.run.run_folder import read_csv
 from skillgrade.run.runner import Runner
+from skillgrade.skills.registry import builtin_registry
+from skillgrade.task import parse_task
 from tests.fakes import fake_backend, scripted_task
 
 
@@ -119,3 +124,28 @@ def test_an_interrupted_run_closes_the_tool_feeder(tmp_path):
     world.grade = open_feeder_then_signal
     result = Runner(task, text, backend, tmp_path / "run", registry=registry, echo=lambda line: None).run()
     assert result.stop_reason == "interrupted" and dispenser.release_rate_m3_s == 0.0
+
+
+def test_a_side_casting_run_records_the_yaw_and_every_observed_height_map(tmp_path):
+    text = """\
+name: yawed
+desired: {kind: flat, x_range: [0.2, 0.6], height: 0.1}
+initial: {kind: offset, pe: 2 cm}
+skills: [{grading: {yaw: 35 deg, cast_side: right}}]
+termination: {pe_objective: 2 mm, min_progress: 0.5 mm, max_iterations: 1}
+output: {plots: false}
+"""
+    registry = builtin_registry()
+    task = parse_task(text, registry=registry)
+    backend, world = fake_backend(task)
+    result = Runner(task, text, backend, tmp_path / "run", registry=registry, echo=lambda line: None).run()
+    data = read_csv(result.folder / "telemetry" / "iteration_01.csv")
+    in_pass = data["phase"] == "pass"
+    assert in_pass.sum() > 100 and np.isfinite(data["psi_rad"]).all()
+    assert data["psi_target_rad"][in_pass] == pytest.approx(-math.radians(35))
+    assert np.isnan(data["psi_target_rad"][~in_pass]).all()
+    maps = sorted(p.name for p in (result.folder / "heightmaps").iterdir())
+    assert maps == ["iteration_00.npz", "iteration_01.npz"]
+    saved = read_height_map(result.folder / "heightmaps" / "iteration_01.npz")
+    assert saved.height_map.grid == task.grid() and saved.line_y_m == task.sandbox.grading_line_y_m
+    assert np.abs(saved.height_map.z_m - world.measure().z_m).max() <= 1e-5
