@@ -126,13 +126,15 @@ class Simulation:
         spilled over its rim (the one spill ledger, :mod:`skillgrade.sim.spill`), what the dispenser
         took from the supply, released and still carries. ``box_kg + spilled_kg`` equals
         ``box_start_kg + released_kg`` to round-off (the physics only moves material around, and
-        out over the walls)."""
+        out over the walls). ``cast_aside_kg`` is what a yawed plate cast off its trailing end
+        beside the track (issue 15): still in the box, unless it then spilled."""
         rho = self.sandbox.material.bulk_density_kg_m3
         d = self.dispenser
         return {
             "box_start_kg": self._box_start_kg,
             "box_kg": self.sandbox.total_mass_kg(),
             "spilled_kg": self.sandbox.spilled_mass_kg,
+            "cast_aside_kg": self.sandbox.cast_volume_m3 * rho,
             "supplied_kg": d.supplied_m3 * rho if d else 0.0,
             "released_kg": d.released_m3 * rho if d else 0.0,
             "on_tool_kg": d.load_m3 * rho if d else 0.0,

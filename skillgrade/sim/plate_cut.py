@@ -29,8 +29,11 @@ stiff line and coming back reloads it to the same sinkage (no on/off contact, no
 This module carries them out cell by cell. All heights in m, on the box arrays of :class:`~skillgrade.sim.sandbox.SandBox`
 (``(ny, nx)``, C-contiguous), with absolute cell indices:
 
-1. **Rasterise**: at each footprint column the underside's height at the footprint point nearest
-   the cell centre, never below the box floor.
+1. **Rasterise**: at each footprint cell the underside's height at the footprint point nearest
+   the cell centre along the plate's normal, never below the box floor. The footprint is the block
+   under a square plate, and row by row the rotated rectangle under a yawed one (issue 15,
+   :func:`skillgrade.sim.footprint.plate_spans`); along a yawed plate's normal ``x`` reads as the
+   distance from the cutting edge.
 2. **Books**: cells the footprint leaves behind its trailing edge after being touched are graded
    (their origin tags are remembered, :mod:`skillgrade.sim.tracer`: what
    the edge left beneath it, told apart from what arrives later, paper Sec. V-B); cells entering

@@ -21,6 +21,10 @@ One physics sub-step, the plate advancing at most half a cell (DESIGN §4 steps 
    pile grows along the pass and what
    it sheds sideways lies as windrows beside the track (paper Sec. V-A.1: the largest peak at the
    profile end comes from the increased accumulation).
+   A yawed plate (``ToolPose.psi_rad``, issue 15) has a rotated footprint, taken row by row, and
+   past Coulomb's sliding condition the pile it carries slides along it towards its trailing end
+   and off it, into a windrow beside the track (:mod:`skillgrade.sim.side_cast`), counted in
+   ``cast_volume_m3``.
 4. **Relax** a window around the tool (``relax_sweeps_per_substep`` sweeps,
    each ended by the x sub-sweeps of ``X_FINISH``; cells under the plate are held by it;
    :mod:`skillgrade.sim.loose_flow`) and, every ``failure_interval_s``, fail intact
@@ -59,13 +63,14 @@ from skillgrade.sim.materials import Material
 from skillgrade.sim.plate_pass import release_ahead
 from skillgrade.sim.intact_failure import fail_intact
 from skillgrade.sim.checkpoint import Revertible
+from skillgrade.sim.box_readout import BoxReadout
 from skillgrade.sim.box_relax import Relaxation
 from skillgrade.sim.pile_settling import PileSettling
 from skillgrade.sim.side_cast import force_turn_rad, side_flow_per_advance, turned
 from skillgrade.sim.spill import new_changed_box
 from skillgrade.sim.substep import plate_substep
 from skillgrade.sim.tracer import new_tags
-from skillgrade.world_model.heightmap import GridSpec, HeightMap
+from skillgrade.world_model.heightmap import GridSpec
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
 
 
@@ -87,7 +92,7 @@ _NO_BLOCK = (0, 0, 0, 0)
 
 
 
-class SandBox(Relaxation, PileSettling, Revertible):
+class SandBox(BoxReadout, Relaxation, PileSettling, Revertible):
     """A closed box of granular material on a height-map grid.
 
     Args:
@@ -204,50 +209,6 @@ class SandBox(Relaxation, PileSettling, Revertible):
             release_ahead(self._loose, self.grid, pose, tool, volume_m3, self._tags)
             self.added_volume_m3 += float(volume_m3)
 
-    @property
-    def heights_m(self) -> np.ndarray:
-        """Current surface heights (m above the box floor), a read-only ``(ny, nx)`` copy."""
-        return _read_only(self._intact + self._loose)
-
-    @property
-    def intact_m(self) -> np.ndarray:
-        """Top of the intact material (m), read-only copy."""
-        return _read_only(self._intact.copy())
-
-    @property
-    def loose_m(self) -> np.ndarray:
-        """Loose layer thickness (m), read-only copy."""
-        return _read_only(self._loose.copy())
-
-    @property
-    def origin_tags(self) -> np.ndarray:
-        """The loose layer's origin tags this pass, ``(ny, nx, 6)`` (:mod:`skillgrade.sim.tracer`:
-        PUSHED, FAILED, SLID thickness in m, then their first moments of origin x in m^2), read-only copy."""
-        return _read_only(self._tags.copy())
-
-    def height_map(self) -> HeightMap:
-        """The current surface as a ``HeightMap``."""
-        return HeightMap(self.grid, self._intact + self._loose)
-
-    def total_volume_m3(self) -> float:
-        """Material volume in the box at intact density (m^3): the intact and loose layers and what
-        compaction took out of the columns (its mass stayed in them)."""
-        return float((self._intact.sum() + self._loose.sum() + self._dense.sum()) * self.grid.cell_area_m2)
-
-    @property
-    def compacted_m(self) -> np.ndarray:
-        """Volume compaction has taken out of each column since the fill, as a thickness (m), read-only copy."""
-        return _read_only(self._dense.copy())
-
-    def total_mass_kg(self) -> float:
-        """Material mass in the box (kg)."""
-        return self.total_volume_m3() * self.material.bulk_density_kg_m3
-
-    @property
-    def spilled_mass_kg(self) -> float:
-        """Mass spilled over the rim since the last fill (kg), outside the box."""
-        return self.spilled_volume_m3 * self.material.bulk_density_kg_m3
-
     # ------------------------------------------------------------------ passes
     def begin_pass(self, iteration: int) -> None:
         """Start pass ``iteration``: snapshot the surface for the pile and shift bookkeeping."""
@@ -294,9 +255,10 @@ class SandBox(Relaxation, PileSettling, Revertible):
     def step(self, pose: ToolPose, tool: ToolGeometry, dt_s: float) -> ContactForce:
         """Move the plate from its previous pose to ``pose`` over ``dt_s`` (s); force ON the tool (N).
 
-        The motion is interpolated linearly in (x, y, z, theta) in sub-steps that move the plate by
-        at most half a cell; the returned force is the one at the end state (the last sub-step), so
-        the same end state reads the same force however the motion was split. Without a previous
+        The motion is interpolated linearly in (x, y, z, theta, psi) in sub-steps that move the plate
+        (its ends, for the yaw) by at most half a cell; a yaw within ``YAW_SQUARE_RAD`` is square.
+        The returned force is the one at the end state (the last sub-step), so the same end state
+        reads the same force however the motion was split. Without a previous
         pose (first call, after ``lift_tool``) the plate is placed at ``pose`` in one sub-step.
         Friction is mobilised by displacement, not by speed (Janosi & Hanamoto): each sub-step's
         advance along x moves the mobilised share ``slip`` by ``advance / shear_slip_m`` within
@@ -415,7 +377,3 @@ class SandBox(Relaxation, PileSettling, Revertible):
             tags=self._tags[win], x_m=self._xc[win[1]],
         )
 
-
-def _read_only(a: np.ndarray) -> np.ndarray:
-    a.setflags(write=False)
-    return a

@@ -1,0 +1,108 @@
+"""Side-casting against the square plate on one task (issue 15): runs the task as written and again
+with the grading plate square (yaw 0), same seed and iteration limit, through the project's runner
+(``Simulation`` + ``Runner``, as ``skillgrade run``), and prints per run: the excess volume over
+the desired profile in the plate's band at the start, what the plate cast off its trailing end
+(``material_balance.cast_aside_kg``), what lies beside the track at the end (above the initial
+surface outside the band the yawed plate sweeps), what was pushed past the profile's end (above
+the initial surface there, inside that band), the final PE, the iterations and the stop reason.
+Asserts nothing.
+
+``--iterations N`` runs both for exactly N iterations (objective 0.1 mm, no progress bound), the
+issue's "same seed and iterations"; without it each run stops by the task's own rules.
+
+Run: ``.venv/bin/python benchmarks/side_cast_task.py [tasks/examples/side_cast.yaml] [--out DIR]
+[--iterations N]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(text: str, out: Path) -> tuple[dict, object]:
+    from skillgrade.run.runner import Runner
+    from skillgrade.simulation import Simulation
+    from skillgrade.task import parse_task
+
+    task = parse_task(text)
+    simulation = Simulation(task)
+    start = simulation.sandbox.heights_m.copy()
+    result = Runner(task, text, simulation.backend(), out, echo=lambda line: None, truth=simulation).run()
+    return result.summary, (task, simulation, start)
+
+
+def books(summary: dict, task, simulation, start: np.ndarray, yaw_rad: float) -> dict:
+    box = simulation.sandbox
+    grid = box.grid
+    rho = box.material.bulk_density_kg_m3
+    tool = task.tool_geometry()
+    y0 = task.sandbox.grading_line_y_m
+    theta = math.radians(45)
+    half = tool.width_m / 2 * math.cos(yaw_rad) + tool.length_m * math.cos(theta) * math.sin(abs(yaw_rad))
+    y = grid.y_centres_m[:, None] + 0 * grid.x_centres_m[None, :]
+    x = grid.x_centres_m[None, :] + 0 * y
+    band = np.abs(y - y0) <= half
+    desired = task.desired_profile()
+    x0, x1 = float(desired.x_m[0]), float(desired.x_m[-1])
+    on_profile = band & (x >= x0) & (x <= x1)
+    excess = np.maximum(start - desired.height_at(x), 0.0)[on_profile].sum() * grid.cell_area_m2
+    gain = np.maximum(box.heights_m - start, 0.0) * grid.cell_area_m2
+    final = summary.get("final", {})
+    return {
+        "excess_kg": excess * rho,
+        "cast_aside_kg": summary["material_balance"]["cast_aside_kg"],
+        "beside_track_kg": gain[~band].sum() * rho,
+        "beside_left_kg": gain[y > y0 + half].sum() * rho,
+        "beside_right_kg": gain[y < y0 - half].sum() * rho,
+        "past_end_kg": gain[band & (x > x1)].sum() * rho,
+        "spilled_kg": summary["material_balance"]["spilled_kg"],
+        "final_pe_mm": final.get("pe_mm"),
+        "iterations": len(summary.get("iterations", [])),
+        "pe_per_iteration_mm": [round(it["pe_mm"], 2) for it in summary.get("iterations", [])],
+        "stop_reason": summary.get("stop_reason"),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("task", nargs="?", type=Path, default=ROOT / "tasks/examples/side_cast.yaml")
+    ap.add_argument("--out", type=Path, help="keep the two run folders here")
+    ap.add_argument("--iterations", type=int, help="run exactly this many iterations, both")
+    args = ap.parse_args()
+    text = args.task.read_text(encoding="utf-8")
+    if args.iterations:
+        data = yaml.safe_load(text)
+        data["termination"] = {**data.get("termination", {}), "pe_objective": "0.1 mm", "min_progress": "0 mm",
+                               "max_iterations": args.iterations}
+        text = yaml.safe_dump(data, sort_keys=False)
+    from skillgrade.task import parse_task
+
+    yaw_rad = parse_task(text).skills[0].params.signed_yaw_rad  # the yawed plate's band, for both
+    square = yaml.safe_load(text)
+    square["skills"][0]["grading"]["yaw"] = "0 deg"
+    rows = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        base = args.out or Path(tmp)
+        for name, task_text in (("yawed", text), ("square", yaml.safe_dump(square, sort_keys=False))):
+            t0 = time.perf_counter()
+            summary, (task, simulation, start) = run(task_text, base / name)
+            rows[name] = {**books(summary, task, simulation, start, yaw_rad), "wall_s": time.perf_counter() - t0}
+            print(name, json.dumps({k: (round(v, 3) if isinstance(v, float) else v) for k, v in rows[name].items()}),
+                  flush=True)
+    a, b = rows["yawed"], rows["square"]
+    print(f"final PE: yawed {a['final_pe_mm']:.2f} mm, square {b['final_pe_mm']:.2f} mm "
+          f"(ratio {a['final_pe_mm'] / b['final_pe_mm']:.2f})")
+
+
+if __name__ == "__main__":
+    main()
