@@ -1,8 +1,9 @@
 """Inverse kinematics of the tool pose: damped least squares under joint limits (DESIGN §5).
 
-The grading task commands four coordinates of the tool (x, z, theta, with the lateral y fixed) and
-holds the other two rotations (:mod:`skillgrade.robot.tool_frame`), so the target is a full 6-D
-placement of the tool-control frame. One damped-least-squares step maps the pose error
+The grading task commands five coordinates of the tool (x, z, theta, with the lateral y fixed per
+line and the yaw psi held per pass, issue 15) and holds the roll about the plate at zero
+(:mod:`skillgrade.robot.tool_frame`: ``R_box_T = Rot_z(psi) Rot_y(-theta)``), so the target is a
+full 6-D placement of the tool-control frame. One damped-least-squares step maps the pose error
 ``e = log6(M^-1 M_target)`` (tool frame) to joint velocities
 
     dq = J^T (J J^T + lambda^2 I)^-1 (gain * e / dt) + (I - J^+ J) k_posture (q_home - q)
@@ -12,6 +13,17 @@ xArm7) near its tool-down home posture. Joint position limits (with a margin) an
 are then enforced: a bounded joint may not pass its limit within the step, and the whole vector is
 scaled down (direction kept) until every joint respects its speed limit. Continuous joints are
 handled through ``pin.difference``/``pin.integrate`` (``nq != nv``).
+
+A joint held at its position limit by that clip (a plate yawed towards +y at a steep angle brings
+the Gen3's shoulder, joint 2, there: ``tests/robot/test_ik.py``) takes the posture term out of
+the null space: the posture pull then leaks into the task and the tool settles off its target,
+by centimetres at 40 Hz. With ``resolve_at_limits`` :meth:`DlsIk.velocity_towards` solves such a
+step again with the clipped joints fixed at their clipped velocities and removed from ``J`` and
+the posture, until no further joint binds (the saturation-in-null-space idea of Flacco, De Luca &
+Khatib, ICRA 2012); steps where no limit binds are unchanged, to the bit. It is off by default
+because it changes where the arm ends when chasing an unreachable target: the tree's park pose,
+(0.425, -0.05, 0.30) m at 45 deg, is out of the Gen3's reach at its default placement (by 18.9 cm
+from the home seed, 8.8 cm at best from 300 random seeds), and the camera then sees the arm.
 
 :meth:`DlsIk.velocity_towards` is the one-step tracker run every control cycle; :meth:`DlsIk.solve`
 iterates to convergence for approach poses and reachability checks.
@@ -62,6 +74,8 @@ class DlsIk:
         posture_gain_per_s: null-space pull towards ``home_q`` (1/s).
         limit_margin_rad: distance kept from bounded joints' position limits (rad).
         home_q: null-space posture and default seed; the arm's ``home_q`` if None.
+        resolve_at_limits: re-solve a tracking step whose joint position limit binds on the other
+            joints (module docstring); off: the clipped step, as before issue 15.
     """
 
     def __init__(
@@ -72,8 +86,10 @@ class DlsIk:
         posture_gain_per_s: float = 1.0,
         limit_margin_rad: float = 0.02,
         home_q: np.ndarray | None = None,
+        resolve_at_limits: bool = False,
     ) -> None:
         self.arm = arm
+        self.resolve_at_limits = resolve_at_limits
         self.damping = damping
         self.gain = gain
         self.posture_gain_per_s = posture_gain_per_s
@@ -88,6 +104,7 @@ class DlsIk:
         self._eye6 = np.eye(6) * damping**2
         self._rhs = np.empty((2, 6))  # the task and the posture right-hand sides, reused per step
         self._target = ToolPlacement()
+        self._pinned = np.zeros(arm.nv, dtype=bool)  # the joints whose limit bound the last step
 
     def pose_error(self, q: np.ndarray, target: pin.SE3) -> np.ndarray:
         """6-D error ``log6(M(q)^-1 target)`` in the tool frame (m, rad); updates ``arm.data``."""
@@ -101,16 +118,55 @@ class DlsIk:
         """Joint velocities (rad/s, ``nv``) moving the tool towards ``target`` in one cycle.
 
         The result respects the joint velocity limits and does not carry a bounded joint past its
-        position limit (minus the margin) within ``dt_s`` (s).
+        position limit (minus the margin) within ``dt_s`` (s); where such a limit binds, with
+        ``resolve_at_limits`` the other joints take over the task and the posture (module
+        docstring). ``target``'s yaw
+        ``psi_rad`` is part of the 6-D target like its other coordinates.
         """
         goal = target if isinstance(target, pin.SE3) else self._target.of(target)
         rate = self.gain / dt_s
-        if self.posture_gain_per_s <= 0:
+        if self.posture_gain_per_s <= 0:  # no posture to leak: the clipped step converges anyway
             return self._limit(q, self._dls_step(q, goal, rate), dt_s)
-        sol, posture = self._dls_solution(q, goal, rate, self.posture_gain_per_s)
-        return _tracking_velocity(
-            sol, posture, q, self._bounded, self._bounded_q, self._lo, self._hi, self._vmax, dt_s
+        err, jac, jjt = self._task_terms(q, goal)
+        posture = self.posture_gain_per_s * pin.difference(self.arm.model, q, self.home_q)
+        # one solve for both the task and the null-space projection of the posture
+        rhs = self._rhs
+        np.multiply(err, rate, out=rhs[0])
+        np.matmul(jac, posture, out=rhs[1])
+        sol = jac.T @ solve(jjt, rhs.T)
+        dq, clipped, binds = _tracking_step(
+            sol, posture, q, self._bounded, self._bounded_q, self._lo, self._hi, self._vmax, dt_s,
+            self._pinned,
         )
+        if not (binds and self.resolve_at_limits):
+            return dq
+        return self._with_pinned_joints(q, err, jac, posture, rate, clipped, dt_s)
+
+    def _with_pinned_joints(
+        self, q: np.ndarray, err: np.ndarray, jac: np.ndarray, posture: np.ndarray, rate: float,
+        dq: np.ndarray, dt_s: float,
+    ) -> np.ndarray:
+        """The tracking step with the joints whose position limit binds (``self._pinned``) fixed at
+        their clipped velocities ``dq`` (rad/s) and the task and posture solved on the others,
+        until no further limit binds; then scaled to the speed limits (module docstring)."""
+        fixed = np.zeros(dq.size, dtype=bool)
+        rhs = np.empty((6, 2))
+        for _ in range(self._bounded.size):
+            fixed |= self._pinned
+            free_jac = jac.copy()
+            free_jac[:, fixed] = 0.0
+            free_posture = np.where(fixed, 0.0, posture)
+            rhs[:, 0] = rate * err - jac[:, fixed] @ dq[fixed]
+            rhs[:, 1] = free_jac @ free_posture
+            sol = free_jac.T @ solve(free_jac @ free_jac.T + self._eye6, rhs)
+            step = sol[:, 0] + free_posture - sol[:, 1]
+            step[fixed] = dq[fixed]
+            dq = step
+            if not _clip_marking(
+                dq, q, self._bounded, self._bounded_q, self._lo, self._hi, dt_s, self._pinned
+            ):
+                break  # no further joint binds
+        return scale_to_speed_limits(dq, self._vmax)
 
     def solve(
         self,
@@ -163,19 +219,6 @@ class DlsIk:
         err, jac, jjt = self._task_terms(q, goal)
         return jac.T @ solve(jjt, rate * err)
 
-    def _dls_solution(
-        self, q: np.ndarray, goal: pin.SE3, rate: float, posture_rate: float
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """The task step and the null-space projection of the posture pull (columns of the first,
-        nv x 2), and the posture pull (nv): the step is ``sol[:, 0] + posture - sol[:, 1]``."""
-        err, jac, jjt = self._task_terms(q, goal)
-        posture = posture_rate * pin.difference(self.arm.model, q, self.home_q)
-        # one solve for both the task and the null-space projection of the posture
-        rhs = self._rhs
-        np.multiply(err, rate, out=rhs[0])
-        np.matmul(jac, posture, out=rhs[1])
-        return jac.T @ solve(jjt, rhs.T), posture
-
     def _limit_position(self, q: np.ndarray, dq: np.ndarray, dt_s: float) -> np.ndarray:
         clip_to_position_limits(dq, q, self._bounded, self._bounded_q, self._lo, self._hi, dt_s)
         return dq
@@ -198,10 +241,47 @@ def _tracking_velocity(
     sol: np.ndarray, posture: np.ndarray, q: np.ndarray, bounded: np.ndarray, bounded_q: np.ndarray,
     lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray, dt_s: float,
 ) -> np.ndarray:
-    """The step ``sol[:, 0] + posture - sol[:, 1]`` of :meth:`DlsIk._dls_solution` within the
+    """The step ``sol[:, 0] + posture - sol[:, 1]`` of :meth:`DlsIk.velocity_towards` within the
     position limits over ``dt_s`` (s) and the speed limits (rad/s), in one compiled call."""
     dq = np.empty(posture.size)
     for j in range(posture.size):
         dq[j] = sol[j, 0] + posture[j] - sol[j, 1]
     clip_to_position_limits(dq, q, bounded, bounded_q, lower, upper, dt_s)
     return scale_to_speed_limits(dq, vmax)
+
+
+@numba.njit(cache=True)
+def _tracking_step(
+    sol: np.ndarray, posture: np.ndarray, q: np.ndarray, bounded: np.ndarray, bounded_q: np.ndarray,
+    lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray, dt_s: float, pinned: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """:func:`_tracking_velocity` (the same operations, to the bit), also giving the step after the
+    position clip but before the speed scaling (rad/s) and whether the clip bound a joint, marked
+    in ``pinned`` (:func:`_clip_marking`)."""
+    dq = np.empty(posture.size)
+    for j in range(posture.size):
+        dq[j] = sol[j, 0] + posture[j] - sol[j, 1]
+    binds = _clip_marking(dq, q, bounded, bounded_q, lower, upper, dt_s, pinned)
+    return scale_to_speed_limits(dq, vmax), dq, binds
+
+
+@numba.njit(cache=True)
+def _clip_marking(
+    dq: np.ndarray, q: np.ndarray, bounded: np.ndarray, bounded_q: np.ndarray,
+    lower: np.ndarray, upper: np.ndarray, dt_s: float, pinned: np.ndarray,
+) -> bool:
+    """``clip_to_position_limits`` on ``dq`` (rad/s, in place), marking in ``pinned`` (bool,
+    ``nv``) the joints whose velocity it changed (a NaN stays NaN: not a change); whether any."""
+    before = np.empty(bounded.size)
+    for j in range(pinned.size):
+        pinned[j] = False
+    for k in range(bounded.size):
+        before[k] = dq[bounded[k]]
+    clip_to_position_limits(dq, q, bounded, bounded_q, lower, upper, dt_s)
+    binds = False
+    for k in range(bounded.size):
+        j = bounded[k]
+        if dq[j] != before[k] and not math.isnan(before[k]):
+            pinned[j] = True
+            binds = True
+    return binds

@@ -12,8 +12,9 @@ nothing here reads the wall clock. Per period:
    follow the command, so the tool stalls or deflects and falls short of its commanded pose; each
    saturation episode is logged as a
    :class:`TorqueLimitEvent` (joint, start, peak required torque, end);
-3. the joints move, the pluggable contact model gives the TRUE force at the pose reached (box
-   frame, N), and the joint torques ``g(q) - J^T F`` (including the tool's gravity) are measured:
+3. the joints move, the pluggable contact model gives the TRUE force at the pose reached (the
+   measured pose, its yaw ``psi_rad`` included; box frame, N, all three components: the side
+   force ``fy`` of a yawed plate, issue 15, loads the joints as the others do), and the joint torques ``g(q) - J^T F`` (including the tool's gravity) are measured:
    saturated at the limits, plus the torque-sensor noise and slow bias (DESIGN §4);
    With a :class:`~skillgrade.robot.interface.RevertibleContact` (the simulator's sandbox) the
    plate's motion and the material's reaction are resolved together instead (issue 14 item 5):

@@ -269,3 +269,30 @@ def test_holding_still_over_the_limit_yields_back(gen3, gen3_ik):
         over.append(bool(np.any(np.abs(arm.required_torque_nm) > limit)))
     assert arm.tool_pose().x_m < pose.x_m  # pushed back
     assert not over[-1] and _longest_run(np.array(over)) < 300
+
+
+class SideCast:
+    """Test double of a yawed plate in the sand: records the poses it is given and answers with a
+    force that has a side component, as material cast along a yawed edge pushes (N, box frame)."""
+
+    def __init__(self) -> None:
+        self.poses: list[ToolPose] = []
+
+    def __call__(self, pose: ToolPose, dt_s: float) -> tuple[float, float, float]:
+        self.poses.append(pose)
+        return (-8.0, -5.0 * math.sin(pose.psi_rad) / math.sin(math.radians(35)), 12.0)
+
+
+def test_the_contact_gets_the_yaw_and_its_side_force_reaches_the_wrench(gen3, gen3_ik):
+    """The measured pose handed to the contact carries the plate's yaw; the contact's fy loads the
+    joints and the estimate recovers it (ideal sensor)."""
+    yawed = ToolPose(0.425, 0.33, 0.10, math.radians(30), math.radians(35))
+    contact = SideCast()
+    arm = SimulatedArm(gen3, contact, q0=gen3_ik.solve(yawed).q, sensor=TorqueSensorSpec.ideal(7))
+    _track(arm, gen3_ik, yawed, 20)
+    assert contact.poses[-1].psi_rad == pytest.approx(yawed.psi_rad, abs=1e-4)
+    assert contact.poses[-1] == arm.tool_pose()
+    np.testing.assert_allclose(arm.true_force_n, [-8.0, -5.0, 12.0], atol=1e-3)
+    np.testing.assert_allclose(arm.read_wrench().force_n, arm.true_force_n, atol=1e-9)
+    without_side = arm._estimator.joint_torques(arm.read_joint_state().q, np.array([-8.0, 0.0, 12.0]))
+    assert np.abs(arm.required_torque_nm - without_side).max() > 0.1  # fy is in the torques
