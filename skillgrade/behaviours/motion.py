@@ -1,11 +1,12 @@
 """Motion: the rules' outputs through Ruckig and IK to the arm (paper Sec. IV-A; DESIGN §2).
 
 Each control cycle, :class:`TrackRules` feeds the speed rule's progress speed, the insertion rule's
-vertical speed and the angle rule's target angle to the online Ruckig smoother, which keeps the
-tool's (x, z, theta) motion within its velocity, acceleration and jerk limits; one damped-least-
+vertical speed, the angle rule's target angle and the pass plan's yaw (``PassPlan.yaw_rad``, held
+through the pass; side-casting, issue 15) to the online Ruckig smoother, which keeps the tool's
+(x, z, theta, psi) motion within its velocity, acceleration and jerk limits; one damped-least-
 squares IK step turns the smoothed target into joint velocities within the joint limits, sent
 through the robot interface. :class:`FollowTrajectory` plays a complete Ruckig trajectory
-(approach, retreat) the same way.
+(approach, retreat; x, z, theta and psi synchronised) the same way.
 """
 
 from __future__ import annotations
@@ -32,7 +33,10 @@ class TrackRules(py_trees.behaviour.Behaviour):
     """Smooths the rules' outputs and commands one cycle of joint velocities. Always SUCCESS.
 
     Reads ``PASS_PLAN``, ``TOOL_STATE``, ``PROGRESS_SPEED``, ``INSERTION`` and ``ANGLE``. The
-    smoother restarts from the measured pose, at rest, when a new pass plan appears.
+    smoother restarts from the measured pose, at rest, when a new pass plan appears, and turns the
+    plate to the plan's yaw ``yaw_rad`` (rad) within its psi limits, then holds it. The approach
+    should already bring the plate to that yaw: a turn left to this behaviour happens in the
+    material.
     """
 
     def __init__(
@@ -59,6 +63,7 @@ class TrackRules(py_trees.behaviour.Behaviour):
             self.board.get(keys.PROGRESS_SPEED),
             self.board.get(keys.INSERTION).v_z_m_s,
             self.board.get(keys.ANGLE).theta_rad,
+            plan.yaw_rad,
         )
         self.robot.send_joint_velocity(self.ik.velocity_towards(state.q, target.pose, self.dt_s))
         return Status.SUCCESS
@@ -68,8 +73,9 @@ class FollowTrajectory(py_trees.behaviour.Behaviour):
     """Moves the tool along one complete Ruckig trajectory to a goal chosen when it starts.
 
     ``goal`` is called in :meth:`initialise` (when the behaviour starts) with the measured pose and
-    returns the goal pose. RUNNING while the trajectory plays (one command per tick) and while the
-    tool settles on the goal (within ``SETTLE_M`` and ``SETTLE_RAD``, for at most ``SETTLE_S``);
+    returns the goal pose (its yaw ``psi_rad`` included). RUNNING while the trajectory plays (one
+    command per tick) and while the tool settles on the goal (within ``SETTLE_M`` of its position
+    and ``SETTLE_RAD`` of its angle and of its yaw, for at most ``SETTLE_S``);
     then SUCCESS without a command, so that the next behaviour commands this cycle (the
     trajectory ends at rest). Reads ``TOOL_STATE``.
     """
@@ -119,7 +125,12 @@ class FollowTrajectory(py_trees.behaviour.Behaviour):
     def _settled(self, pose: ToolPose) -> bool:
         goal = self._goal
         distance = math.dist((pose.x_m, pose.y_m, pose.z_m), (goal.x_m, goal.y_m, goal.z_m))
-        return distance <= self.SETTLE_M and abs(pose.theta_rad - goal.theta_rad) <= self.SETTLE_RAD
+        return (
+            distance <= self.SETTLE_M
+            and abs(pose.theta_rad - goal.theta_rad) <= self.SETTLE_RAD
+            # the yaw's difference the short way round: psi is read in (-pi, pi]
+            and abs(math.remainder(pose.psi_rad - goal.psi_rad, math.tau)) <= self.SETTLE_RAD
+        )
 
 
 def move_to(

@@ -7,7 +7,7 @@ import py_trees
 import pytest
 
 from skillgrade.behaviours import keys
-from skillgrade.behaviours.motion import TrackRules, move_to
+from skillgrade.behaviours.motion import FollowTrajectory, TrackRules, move_to
 from skillgrade.behaviours.sensing import ReadSensors
 from skillgrade.clock import TimeOf
 from skillgrade.robot.ik import DlsIk
@@ -84,6 +84,54 @@ def test_track_rules_moves_at_the_progress_speed_and_turns_to_the_angle(rig, arm
     assert pose.z_m == pytest.approx(0.15, abs=1e-3)
     assert pose.theta_rad == pytest.approx(math.radians(30), abs=0.01)
     assert board.get(keys.PASS_PLAN).iteration == 1
+
+
+def test_track_rules_turns_the_plate_to_the_plans_yaw_and_holds_it(rig, arm_model):
+    """The pass plan's yaw_rad reaches the smoother's psi: the plate turns to it within the psi
+    limits while the tool moves on, then holds it (issue 15)."""
+    arm, ik, _ = rig
+    yaw = math.radians(35)
+    limits = ToolMotionLimits(velocity=(0.05, 0.05, 1.0, 0.5))
+    board_with(pass_plan=keys.PassPlan(1, 0.3, 0.5, 0.33, flat(0.15), yaw_rad=yaw), progress_speed=0.02,
+               insertion=keys.InsertionCommand(0.15, 0.0, 1.0, "free"),
+               angle=keys.AngleCommand(math.radians(30), 0.0, 1.0, True))
+    track = TrackRules(arm, ik, DT, limits)
+    cycle = py_trees.composites.Sequence("cycle", memory=False, children=[
+        ReadSensors(arm, arm_model, log_force=False), track,
+    ])
+    commanded, measured = [], []
+    for _ in range(200):  # 5 s
+        cycle.tick_once()
+        commanded.append(track.smoother.state.pose.psi_rad)
+        measured.append(arm.tool_pose().psi_rad)
+    rates = np.abs(np.diff([0.0] + commanded)) / DT
+    assert rates.max() <= 0.5 + 1e-9  # the yaw's own velocity limit
+    assert commanded[-1] == pytest.approx(yaw, abs=1e-9)
+    pose = arm.tool_pose()
+    assert pose.psi_rad == pytest.approx(yaw, abs=0.01) and pose.theta_rad == pytest.approx(math.radians(30), abs=0.01)
+    assert pose.z_m == pytest.approx(0.15, abs=1e-3) and pose.y_m == pytest.approx(0.33, abs=1e-3)
+
+
+def test_move_to_reaches_and_settles_on_the_goals_yaw(rig, arm_model):
+    arm, ik, clock = rig
+    goal = ToolPose(0.45, 0.33, 0.25, math.radians(30), math.radians(-35))
+    move = move_to("move", arm, arm_model, ik, clock, DT, ToolMotionLimits(), lambda pose: goal)
+    ticks = 0
+    while move.status != py_trees.common.Status.SUCCESS and ticks < 2000:
+        move.tick_once()
+        ticks += 1
+    reached = arm.tool_pose()
+    assert reached.psi_rad == pytest.approx(goal.psi_rad, abs=FollowTrajectory.SETTLE_RAD)
+    assert math.dist((reached.x_m, reached.z_m), (goal.x_m, goal.z_m)) < 1e-3
+
+
+def test_settling_needs_the_yaw_too():
+    follow = FollowTrajectory(None, None, None, DT, ToolMotionLimits(), lambda pose: pose, name="f")
+    follow._goal = ToolPose(0.4, 0.33, 0.2, 0.5, 0.6)
+    assert follow._settled(ToolPose(0.4, 0.33, 0.2, 0.5, 0.6 + 0.005))
+    assert not follow._settled(ToolPose(0.4, 0.33, 0.2, 0.5, 0.6 + 0.02))
+    follow._goal = ToolPose(0.4, 0.33, 0.2, 0.5, math.pi - 0.002)
+    assert follow._settled(ToolPose(0.4, 0.33, 0.2, 0.5, -math.pi + 0.002))  # across the wrap
 
 
 def test_tare_zeroes_the_drifting_estimate_in_free_air(rig, arm_model):
