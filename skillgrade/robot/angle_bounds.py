@@ -11,6 +11,12 @@ Algorithm 1 clamps the chosen angle to ``[theta_min, theta_max]`` computed at ``
   collision test of the link capsules (:mod:`skillgrade.robot.models`) against the height map:
   :func:`theta_max`, capped at the paper's arbitrary 60 deg.
 
+A yawed plate (``ToolPose.psi_rad``, issue 15) keeps both definitions in its own vertical plane
+through ``p_control``, along ``(cos psi, sin psi, 0)`` (``world_model.tool``): :func:`theta_min`
+reads the desired profile along that direction (``psi_rad``), and :func:`theta_max` solves the IK
+at the yawed pose (the arm's links where they are for that yaw) and tests the material behind the
+yawed edge. At ``psi = 0`` both are the paper's bounds, to the bit.
+
 The collision test is :class:`~skillgrade.robot.link_clearance.LinkClearance`. One :func:`theta_max` costs an IK solve and a collision test per bisection step (a few ms);
 within a pass the measured map is fixed (the paper updates it between iterations), so
 :class:`ThetaMaxTable` evaluates it once per pass at samples along the line and a control cycle
@@ -44,6 +50,7 @@ def theta_min(
     tool: ToolGeometry,
     z_m: float | None = None,
     clearance_m: float = 0.0,
+    psi_rad: float = 0.0,
 ) -> float:
     """Smallest grading angle (rad, in [0, pi/2]) at which the plate does not cut ``desired`` ahead.
 
@@ -53,6 +60,12 @@ def theta_min(
         tool: plate geometry; its ``length_m`` L sets the footprint ``L cos(theta)``.
         z_m: height of ``p_control`` (m); the desired height at ``x_m`` if None (tool on target).
         clearance_m: extra height the plate must keep above the desired profile (m).
+        psi_rad: the plate's yaw (rad, |psi| < pi/2). The plate rises in its own vertical plane,
+            along ``(cos psi, sin psi, 0)``, over which the profile (a function of x) is stretched:
+            its vertex at x lies ``(x - x_m) / cos(psi)`` ahead of ``p_control``. This is the
+            centre line of the plate; the ends of a yawed edge, ``(width/2) sin psi`` ahead of and
+            behind ``p_control``, stand level at its height whatever the angle, which no theta
+            changes and this bound does not count.
 
     Closed form, exact for a straight plate: a profile point p seen from p_control at polar angle
     phi_p and horizontal distance u_p lies above the plate line and over its footprint exactly when
@@ -65,8 +78,13 @@ def theta_min(
     C library's in the last bit, so that the bound is the same to the bit as before (issue 12).
     """
     length = tool.length_m
+    xs = desired.x_m
+    if psi_rad != 0.0:  # the profile along the yawed plate's plane (an array per call, yawed only)
+        if not abs(psi_rad) < math.pi / 2:
+            raise ValueError(f"the yaw must be within +-pi/2, got {psi_rad} rad")
+        xs = x_m + (xs - x_m) / math.cos(psi_rad)
     u, h, reach, crossing = _demand_points(
-        desired.x_m, desired.z_m, x_m, 0.0 if z_m is None else z_m, z_m is None, clearance_m, length
+        xs, desired.z_m, x_m, 0.0 if z_m is None else z_m, z_m is None, clearance_m, length
     )
     best = _largest_demand(np.arctan2(h, u), np.arccos(reach)) if u.size else 0.0
     return float(min(max(best, crossing, 0.0), math.pi / 2))
@@ -178,11 +196,12 @@ def theta_max(
     margin_m: float = 0.0,
     clearance: LinkClearance | None = None,
 ) -> ThetaMaxResult:
-    """Largest angle in ``[floor_rad, cap_rad]`` (rad) at ``pose``'s position with no link touching
-    the measured material behind ``p_control`` (paper Fig. 4b).
+    """Largest angle in ``[floor_rad, cap_rad]`` (rad) at ``pose``'s position and yaw with no link
+    touching the measured material behind ``p_control`` (paper Fig. 4b).
 
-    The angle of ``pose`` is ignored; each candidate angle is solved by IK (warm-started from
-    ``q_seed``) and its capsules tested with :class:`LinkClearance`; bisection to
+    The angle of ``pose`` is ignored; each candidate angle is solved by IK at ``pose``'s yaw
+    ``psi_rad`` (warm-started from ``q_seed``) and its capsules tested with :class:`LinkClearance`
+    against the material behind the (yawed) edge; bisection to
     ``resolution_rad``. Assumes that admissibility is monotonic in the angle (the wrist leans
     further back as the angle grows).
     """
@@ -191,11 +210,11 @@ def theta_max(
     seed = ik.home_q if q_seed is None else q_seed
 
     def admissible(theta: float) -> tuple[bool, str, np.ndarray | None]:
-        target = ToolPose(pose.x_m, pose.y_m, pose.z_m, theta)
+        target = ToolPose(pose.x_m, pose.y_m, pose.z_m, theta, pose.psi_rad)
         result = ik.solve(target, q0=seed)
         if not result.converged:
             return False, "reach", None
-        if clearance.touches(result.q, pose.x_m):
+        if clearance.touches(result.q, pose.x_m, pose.psi_rad, pose.y_m):
             return False, "links", result.q
         return True, "", result.q
 
@@ -241,9 +260,11 @@ class ThetaMaxTable:
         cap_rad: float = THETA_CAP_RAD,
         ik: DlsIk | None = None,
         margin_m: float = 0.0,
+        psi_rad: float = 0.0,
     ) -> ThetaMaxTable:
-        """Evaluate :func:`theta_max` with ``p_control`` at ``(x, y_m, path.height_at(x))``
-        for every sample of ``path`` (m), e.g. the planned tool heights every 1-2 cm.
+        """Evaluate :func:`theta_max` with ``p_control`` at ``(x, y_m, path.height_at(x))`` and the
+        pass's yaw ``psi_rad`` (rad) for every sample of ``path`` (m), e.g. the planned tool
+        heights every 1-2 cm.
 
         Behind the tool the material has just been cut to the tool's height, so a map measured
         before the pass overstates it there; pass the map that is expected behind the tool
@@ -254,7 +275,7 @@ class ThetaMaxTable:
         values, seed = [], ik.home_q
         for x, z in zip(path.x_m, path.z_m):
             result = theta_max(
-                arm, ToolPose(float(x), y_m, float(z), 0.0), height_map, cap_rad,
+                arm, ToolPose(float(x), y_m, float(z), 0.0, psi_rad), height_map, cap_rad,
                 ik=ik, q_seed=seed, clearance=clearance,
             )
             values.append(result.theta_max_rad)

@@ -5,6 +5,13 @@ to its height): a capsule touches a column iff the distance from its segment to 
 its radius; that distance is convex along the segment and is minimised by golden-section search
 (a compiled kernel over the cells that a bounding test leaves). :func:`skillgrade.robot.
 angle_bounds.theta_max` asks it at each candidate angle.
+
+"Behind ``p_control``" is the material the plate has passed (paper Fig. 4b): behind the vertical
+plane of its trailing edge, over which the mount and wrist lean back as the angle grows. For the
+paper's plate that is ``x < x_control``; for a plate yawed by ``psi`` (``world_model.tool``: the edge
+along ``(-sin psi, cos psi, 0)``, leaning back along ``-(cos psi, sin psi, 0)``) it is the half-plane
+``(c - p_control) . (cos psi, sin psi) < 0`` of cell centres ``c``, which at ``psi = 0`` is the same
+set of cells, tested in the same order.
 """
 
 from __future__ import annotations
@@ -38,15 +45,27 @@ class LinkClearance:
         self._yc = grid.y_centres_m
         self._half = grid.cell_m / 2
 
-    def touches(self, q: np.ndarray, behind_x_m: float) -> bool:
-        """Whether a capsule at ``q`` touches material in cells centred at x < ``behind_x_m``."""
+    def touches(
+        self, q: np.ndarray, behind_x_m: float, psi_rad: float = 0.0, through_y_m: float = 0.0
+    ) -> bool:
+        """Whether a capsule at ``q`` touches material in cells centred behind the plate's edge.
+
+        Behind means x < ``behind_x_m`` (m) for the paper's plate (``psi_rad`` = 0); for a plate
+        yawed by ``psi_rad`` (rad), behind the vertical plane through (``behind_x_m``,
+        ``through_y_m``) (m, box frame: ``p_control``) along its edge (module docstring).
+        """
         z = self.height_map.z_m
+        yawed = psi_rad != 0.0
+        hx, hy = (math.cos(psi_rad), math.sin(psi_rad)) if yawed else (1.0, 0.0)
         for capsule, placement in zip(self.arm.capsules, self.arm.capsule_placements(q)):
             axis = placement.rotation[:, 2] * capsule.half_length_m
             a = placement.translation - axis
             b = placement.translation + axis
             r = capsule.radius_m + self.margin_m
-            if _segment_touches(a, b, r, behind_x_m, self._xc, self._yc, self._half, z):
+            if _segment_touches(
+                a, b, r, behind_x_m, self._xc, self._yc, self._half, z,
+                yawed, hx, hy, through_y_m,
+            ):
                 return True
         return False
 
@@ -55,9 +74,11 @@ class LinkClearance:
 def _segment_touches(
     a: np.ndarray, b: np.ndarray, r: float, behind_x_m: float,
     xc: np.ndarray, yc: np.ndarray, half_cell: float, z: np.ndarray,
+    yawed: bool, hx: float, hy: float, through_y_m: float,
 ) -> bool:
     """Whether the capsule of radius ``r`` (m) around segment ``a``-``b`` (box frame, m) touches a
-    column of material (cell centres ``xc``, ``yc``, heights ``z``, m) centred at x < ``behind_x_m``.
+    column of material (cell centres ``xc``, ``yc``, heights ``z``, m) centred at x < ``behind_x_m``,
+    or, if ``yawed``, centred where ``(x - behind_x_m) hx + (y - through_y_m) hy < 0`` (m).
 
     Only the cells within the capsule's bounding box matter. Samples along the segment at most
     r/2 apart bound each cell's distance from both sides (it is 1-Lipschitz): most cells are
@@ -65,8 +86,9 @@ def _segment_touches(
     from the numpy version (issue 12), operation for operation."""
     lo0, lo1, lo2 = min(a[0], b[0]) - r, min(a[1], b[1]) - r, min(a[2], b[2]) - r
     hi0, hi1 = max(a[0], b[0]) + r, max(a[1], b[1]) + r
-    x_max = min(hi0, behind_x_m)
-    c0, c1 = _span(xc, half_cell, lo0, x_max, behind_x_m)
+    below = math.inf if yawed else behind_x_m  # yawed: the half-plane test per cell below
+    x_max = min(hi0, below)
+    c0, c1 = _span(xc, half_cell, lo0, x_max, below)
     r0, r1 = _span(yc, half_cell, lo1, hi1, math.inf)
     if c0 > c1 or r0 > r1:
         return False
@@ -83,6 +105,8 @@ def _segment_touches(
             h = z[iy, ix]
             if h < lo2:
                 continue
+            if yawed and (xc[ix] - behind_x_m) * hx + (yc[iy] - through_y_m) * hy >= 0.0:
+                continue  # ahead of the yawed edge
             centre = (xc[ix], yc[iy], 0.5 * h)
             half = (half_cell, half_cell, 0.5 * h)
             sampled = math.inf

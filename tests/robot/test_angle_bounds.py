@@ -215,3 +215,116 @@ def test_link_clearance_decides_as_the_numpy_reference(gen3, gen3_ik):
         _segment_box_distance(a, b, centre, half), _segment_box_distance_reference(a, b, centre, half),
         rtol=1e-15, atol=0,
     )
+
+
+# --- a yawed plate (issue 15): both bounds in the plate's own vertical plane ---
+
+YAW = math.radians(35)
+
+
+def test_at_zero_yaw_theta_min_is_the_paper_bound_to_the_bit():
+    rng = np.random.default_rng(13)
+    knots = 0.1 + 0.04 * rng.standard_normal(15)
+    desired = Profile(X, np.interp(X, np.linspace(0, 0.85, 15), knots))
+    for x in np.linspace(0.125, 0.725, 30):
+        assert theta_min(desired, x, TOOL, psi_rad=0.0) == theta_min(desired, x, TOOL)
+
+
+@pytest.mark.parametrize("slope_deg", [5.0, 20.0, 45.0])
+def test_a_yawed_plate_sees_a_ramp_flattened_by_the_cosine_of_its_yaw(slope_deg):
+    """Along (cos psi, sin psi) a ramp rising along x at alpha rises at atan(tan alpha cos psi)."""
+    theta = theta_min(_ramp(0.4, slope_deg), 0.4, TOOL, psi_rad=YAW)
+    expected = math.atan(math.tan(math.radians(slope_deg)) * math.cos(YAW))
+    assert theta == pytest.approx(expected, abs=math.radians(0.02))
+    with pytest.raises(ValueError):
+        theta_min(_ramp(0.4, slope_deg), 0.4, TOOL, psi_rad=math.pi / 2)
+
+
+def test_no_point_of_the_yawed_plate_cuts_the_profile_at_theta_min():
+    """The plate's centre line, p_control + s x_T with x_T = (cos th cos psi, ., sin th), stays
+    above the desired profile at theta_min, and cuts it a tenth of a degree below."""
+    rng = np.random.default_rng(5)
+    knots = 0.1 + 0.04 * rng.standard_normal(15)
+    desired = Profile(X, np.interp(X, np.linspace(0, 0.85, 15), knots))
+    s = np.linspace(1e-6, TOOL.length_m, 2000)
+    below = 0
+    for x in np.linspace(0.125, 0.725, 25):
+        th = theta_min(desired, x, TOOL, psi_rad=-YAW)
+        z0 = desired.height_at(x)
+        for angle, cut in ((th, False), (th - math.radians(0.1), True)):
+            px = x + s * math.cos(angle) * math.cos(YAW)
+            pz = z0 + s * math.sin(angle)
+            buried = np.any(pz < desired.height_at(px) - 1e-7)
+            if cut and th > math.radians(0.2):
+                assert buried
+                below += 1
+            elif not cut:
+                assert np.all(pz >= desired.height_at(px) - 1e-4)
+    assert below > 5
+
+
+def _behind_yawed_edge(grid, x_c, y_c, psi):
+    xs, ys = np.meshgrid(grid.x_centres_m, grid.y_centres_m)
+    return (xs - x_c) * math.cos(psi) + (ys - y_c) * math.sin(psi) < 0
+
+
+def test_yawed_link_clearance_agrees_with_a_brute_force_check(gen3, gen3_ik):
+    """With a yaw, 'behind' is behind the vertical plane of the yawed edge through p_control."""
+    from skillgrade.robot.link_clearance import _segment_box_distance
+
+    rng = np.random.default_rng(3)
+    grid = GridSpec.covering(0.85, 0.66, 0.01)
+    hm = HeightMap(grid, 0.1 + 0.08 * rng.random(grid.shape))
+    clearance = LinkClearance(gen3, hm)
+    xs, ys = np.meshgrid(grid.x_centres_m, grid.y_centres_m)
+    outcomes = []
+    for psi in (YAW, -YAW, math.radians(60)):
+        for theta_deg in (20, 50, 80):
+            for x in (0.3, 0.5):
+                q = gen3_ik.solve(ToolPose(x, 0.33, 0.14, math.radians(theta_deg), psi)).q
+                behind = _behind_yawed_edge(grid, x, 0.33, psi)
+                centre = np.column_stack((xs[behind], ys[behind], hm.z_m[behind] / 2))
+                half = np.column_stack((np.full(centre.shape[0], 0.005),) * 2 + (hm.z_m[behind] / 2,))
+                brute = False
+                for capsule, m in zip(gen3.capsules, gen3.capsule_placements(q)):
+                    axis = m.rotation[:, 2] * capsule.half_length_m
+                    d = _segment_box_distance(m.translation - axis, m.translation + axis, centre, half)
+                    brute |= bool(d.min() < capsule.radius_m)
+                assert clearance.touches(q, x, psi, 0.33) == brute
+                outcomes.append(brute)
+                if psi == YAW:  # at zero yaw the half-plane is x < x_control, whatever y
+                    assert clearance.touches(q, x, 0.0, 0.33) == clearance.touches(q, x)
+    assert any(outcomes) and not all(outcomes)
+
+
+def _yawed_bank(height_m, psi, ahead=False):
+    grid = GridSpec.covering(0.85, 0.66, 0.005)
+    z = np.full(grid.shape, 0.1)
+    behind = _behind_yawed_edge(grid, 0.425, 0.33, psi)
+    z[~behind if ahead else behind] = 0.1 + height_m
+    return HeightMap(grid, z)
+
+
+def test_theta_max_of_a_yawed_plate_solves_the_yawed_pose_and_sees_behind_its_edge(gen3, gen3_ik):
+    """Material raised behind the yawed edge limits the angle through the links, at the IK pose of
+    that yaw; raised ahead of it (under the plate's path) it does not."""
+    pose = ToolPose(0.425, 0.33, 0.1, 0.0, YAW)
+    cap = math.radians(89.0)
+    limited = theta_max(gen3, pose, _yawed_bank(0.03, YAW), cap_rad=cap, ik=gen3_ik)
+    assert limited.limited_by == "links" and limited.theta_max_rad < cap
+    assert gen3.tool_pose(limited.q).psi_rad == pytest.approx(YAW, abs=1e-3)
+    clearance = LinkClearance(gen3, _yawed_bank(0.03, YAW))
+    assert not clearance.touches(limited.q, pose.x_m, YAW, pose.y_m)
+    steeper = ToolPose(0.425, 0.33, 0.1, limited.theta_max_rad + math.radians(1.0), YAW)
+    assert clearance.touches(gen3_ik.solve(steeper, q0=limited.q).q, pose.x_m, YAW, pose.y_m)
+    ahead = theta_max(gen3, pose, _yawed_bank(0.06, YAW, ahead=True), ik=gen3_ik)
+    assert ahead.limited_by == "cap"
+
+
+def test_a_yawed_table_samples_the_yawed_poses(gen3, gen3_ik):
+    path = Profile(np.array([0.3, 0.425, 0.55]), np.array([0.1, 0.1, 0.1]))
+    hm = _yawed_bank(0.04, YAW)
+    yawed = ThetaMaxTable.build(gen3, hm, path, 0.33, ik=gen3_ik, psi_rad=YAW)
+    single = theta_max(gen3, ToolPose(0.425, 0.33, 0.1, 0.0, YAW), hm, ik=gen3_ik)
+    assert yawed.theta_max_rad[1] == pytest.approx(single.theta_max_rad, abs=math.radians(0.5))
+    assert yawed.theta_max_rad[1] < THETA_CAP_RAD
