@@ -12,6 +12,14 @@ issue's "same seed and iterations"; without it each run stops by the task's own 
 
 Run: ``.venv/bin/python benchmarks/side_cast_task.py [tasks/examples/side_cast.yaml] [--out DIR]
 [--iterations N]``
+
+``--cut`` instead runs the issue's level cut on ``SandBox`` alone: S2 in the 85 x 66 x 25 cm box
+(2.5 mm cells) filled level at 12 cm, the plate at 45 deg cutting 3 cm deep from x = 15 to 60 cm at
+10 mm/s in 40 Hz steps, at each yaw of ``--yaws`` (deg), and prints the cut volume, what left the
+trailing end, what lies beside the track on each side (outside the band the plate sweeps at the
+largest yaw), the pile past the cut's end relative to the square plate's, the share the law
+predicts (``tests/sim/test_side_cast.py``: parcels leaving once the plate has advanced ``u / k``),
+the mean lateral force over the second half, and the step's median cost.
 """
 
 from __future__ import annotations
@@ -19,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -27,6 +36,7 @@ import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # the law's share lives with its test
 
 
 def run(text: str, out: Path) -> tuple[dict, object]:
@@ -73,12 +83,58 @@ def books(summary: dict, task, simulation, start: np.ndarray, yaw_rad: float) ->
     }
 
 
+def level_cut(yaws_deg: list[float]) -> None:
+    from skillgrade.sim.materials import PRESETS
+    from skillgrade.sim.sandbox import SandBox
+    from skillgrade.sim.side_cast import side_flow_per_advance
+    from skillgrade.world_model.heightmap import GridSpec
+    from skillgrade.world_model.tool import ToolGeometry, ToolPose
+    from tests.sim.test_side_cast import law_share
+
+    grid, tool, theta = GridSpec.covering(0.85, 0.66, 0.0025), ToolGeometry(), math.radians(45)
+    widest = math.radians(max(abs(y) for y in yaws_deg))
+    half = tool.width_m / 2 * math.cos(widest) + tool.length_m * math.cos(theta) * math.sin(widest)
+    y, x = grid.y_centres_m[:, None], grid.x_centres_m[None, :]
+    track = np.broadcast_to(np.abs(y - 0.33) <= half, grid.shape)
+    square_end = None
+    for yaw_deg in sorted(yaws_deg, key=abs):
+        psi = math.radians(yaw_deg)
+        box = SandBox(PRESETS["S2"], grid, 0.25, seed=0)
+        box.fill(0.12)
+        before = box.heights_m.copy()
+        box.begin_pass(0)
+        fy, cost = [], []
+        for k in range(1801):
+            t0 = time.perf_counter()
+            f = box.step(ToolPose(0.15 + k * 0.00025, 0.33, 0.09, theta, psi), tool, 0.025)
+            cost.append(time.perf_counter() - t0)
+            fy.append(f.fy_n)
+        box.end_pass()
+        d = (box.heights_m - before) * grid.cell_area_m2
+        cut = -d[(d < 0) & track & (x <= 0.60)].sum()
+        end = d[track & (x > 0.60 + tool.length_m)].sum()
+        square_end = end if square_end is None else square_end
+        left = d[np.broadcast_to(y > 0.33 + half, d.shape)].sum()
+        right = d[np.broadcast_to(y < 0.33 - half, d.shape)].sum()
+        k = side_flow_per_advance(psi, PRESETS["S2"].tool_friction_angle_rad)
+        law = law_share(abs(k), 0.45, tool.width_m, tool.length_m * math.cos(theta), abs(psi)) if k else 0.0
+        print(f"yaw {yaw_deg:5.1f} deg: cut {cut * 1e6:6.0f} cm3, cast off the end {box.cast_volume_m3 / cut:6.1%} "
+              f"(law {law:5.1%}), beside left {left / cut:6.1%} right {right / cut:6.1%}, "
+              f"end pile {end / square_end:6.1%} of square, fy {np.mean(fy[900:]):6.1f} N, "
+              f"step {np.median(cost) * 1e6:5.0f} us", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
+    ap.add_argument("--cut", action="store_true", help="the level cut on SandBox alone")
+    ap.add_argument("--yaws", type=float, nargs="+", default=[0.0, 20.0, 25.0, 35.0, -35.0, 45.0])
     ap.add_argument("task", nargs="?", type=Path, default=ROOT / "tasks/examples/side_cast.yaml")
     ap.add_argument("--out", type=Path, help="keep the two run folders here")
     ap.add_argument("--iterations", type=int, help="run exactly this many iterations, both")
     args = ap.parse_args()
+    if args.cut:
+        level_cut(args.yaws)
+        return
     text = args.task.read_text(encoding="utf-8")
     if args.iterations:
         data = yaml.safe_load(text)

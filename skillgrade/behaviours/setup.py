@@ -8,7 +8,6 @@ angle and yaw the skills work at.
 
 from __future__ import annotations
 
-from dataclasses import replace
 
 import numpy as np
 import py_trees
@@ -72,8 +71,7 @@ class CheckReachable(py_trees.behaviour.Behaviour):
         x = np.arange(desired.x_m[0], desired.x_m[-1] + SPACING_M / 2, SPACING_M)
         problems = []
         for theta, psi in self.attitudes_rad:
-            path = poses_along_x(x, desired.height_at(x), theta, self.line_y_m)
-            path = [replace(pose, psi_rad=psi) for pose in path]
+            path = poses_along_x(x, desired.height_at(x), theta, self.line_y_m, psi_rad=psi)
             report = check_reachable(self.arm, path, ik=self.ik)
             if not report.reachable:
                 problems.append(f"at {describe_attitude(theta, psi)}: {report.describe()}")

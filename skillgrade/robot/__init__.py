@@ -30,7 +30,7 @@ from skillgrade.robot.placement import (
     GRADING_LINE_Y_M,
     GRADING_X_RANGE_M,
 )
-from skillgrade.robot.reachability import ReachabilityReport, check_reachable, poses_along_x
+from skillgrade.robot.reachability import PoseShortfall, ReachabilityReport, check_reachable, poses_along_x
 from skillgrade.robot.simulated_arm import SimulatedArm, TorqueLimitEvent
 from skillgrade.robot.smoothing import (
     JointTrajectory,
@@ -46,7 +46,7 @@ __all__ = [
     "ARM_NAMES", "DEFAULT_BASE_RPY_RAD", "DEFAULT_BASE_XYZ_M", "GRADING_LINE_Y_M",
     "GRADING_X_RANGE_M", "THETA_CAP_RAD", "TOOL_FRAME", "ArmModel", "ContactModel", "DlsIk",
     "EstimatedWrench", "IkResult", "JointLimits", "JointState", "JointTrajectory", "LinkCapsule",
-    "LinkClearance", "ReachabilityReport", "RobotInterface", "SimulatedArm", "ThetaMaxResult",
+    "LinkClearance", "PoseShortfall", "ReachabilityReport", "RobotInterface", "SimulatedArm", "ThetaMaxResult",
     "ThetaMaxTable", "ToolMotionLimits", "ToolMotionSmoother", "ToolMotionState", "ToolTrajectory",
     "TorqueLimitEvent", "TorqueSensorModel", "TorqueSensorSpec", "WrenchEstimator",
     "check_reachable", "load_arm", "no_contact", "plan_joint_trajectory", "plan_tool_trajectory",

@@ -43,7 +43,9 @@ def test_the_path_is_checked_at_each_skills_yaw_and_an_unreachable_yaw_is_named(
     check = CheckReachable(arm, ik, 0.33, ((math.radians(45), 0.0), (math.radians(45), math.radians(-50))))
     assert tick(check).name == "FAILURE"
     assert sorted(set(np.round(np.degrees(ik.yaws)))) == [-50.0, 0.0]
-    assert check.feedback_message == "at 45 deg, yaw 50 deg (casting right): path unreachable over x 0.200-0.650 m"
+    assert check.feedback_message.startswith(
+        "at 45 deg, yaw 50 deg (casting right): path unreachable over x 0.200-0.650 m at yaw -50 deg"
+    )
 
 
 def test_a_reachable_yaw_passes():

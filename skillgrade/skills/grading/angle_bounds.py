@@ -72,20 +72,26 @@ class PassAngleBounds:
             count = max(2, int(np.ceil((plan.x_end_m - plan.x_start_m) / THETA_MAX_SPACING_M)) + 1)
             path = plan.target.resampled(np.linspace(plan.x_start_m, plan.x_end_m, count))
             graded = graded_track(self.board.get(wm.MEASURED_HEIGHT_MAP), plan, self.tool.width_m)
-            self._table = ThetaMaxTable.build(self.arm, graded, path, plan.y_m, self.cap_rad, ik=self.ik)
+            self._table = ThetaMaxTable.build(
+                self.arm, graded, path, plan.y_m, self.cap_rad, ik=self.ik, psi_rad=plan.yaw_rad
+            )
         pose = state.pose
         ahead_m = 0.0 if self.anticipation_s is None else self.board.get(keys.PROGRESS_SPEED) * self.anticipation_s
-        return anticipated_theta_min(desired, self.tool, pose.x_m, pose.z_m, ahead_m), self._table.at(pose.x_m)
+        low = anticipated_theta_min(desired, self.tool, pose.x_m, pose.z_m, ahead_m, plan.yaw_rad)
+        return low, self._table.at(pose.x_m)
 
 
-def anticipated_theta_min(desired: Profile, tool: ToolGeometry, x_m: float, z_m: float, ahead_m: float) -> float:
-    """theta_min (rad) for p_control at (``x_m``, ``z_m``) (m), and where it will be ``ahead_m`` (m)
-    further at the same height if that demands more (the larger of the two)."""
-    low = _theta_min_at(desired, tool, x_m, z_m)
-    return low if ahead_m <= 0 else max(low, _theta_min_at(desired, tool, x_m + ahead_m, z_m))
+def anticipated_theta_min(
+    desired: Profile, tool: ToolGeometry, x_m: float, z_m: float, ahead_m: float, psi_rad: float = 0.0
+) -> float:
+    """theta_min (rad) for p_control at (``x_m``, ``z_m``) (m) with the plate yawed by ``psi_rad``
+    (rad), and where it will be ``ahead_m`` (m) further at the same height if that demands more (the
+    larger of the two)."""
+    low = _theta_min_at(desired, tool, x_m, z_m, psi_rad)
+    return low if ahead_m <= 0 else max(low, _theta_min_at(desired, tool, x_m + ahead_m, z_m, psi_rad))
 
 
-def _theta_min_at(desired: Profile, tool: ToolGeometry, x_m: float, z_m: float) -> float:
+def _theta_min_at(desired: Profile, tool: ToolGeometry, x_m: float, z_m: float, psi_rad: float) -> float:
     # A tool a hair below the desired height must not read as a steep theta_min: the plate's
     # reference is the higher of the two.
-    return theta_min(desired, x_m, tool, z_m=max(z_m, height_at(desired, x_m)))
+    return theta_min(desired, x_m, tool, z_m=max(z_m, height_at(desired, x_m)), psi_rad=psi_rad)
