@@ -4,7 +4,10 @@ with the grading plate square (yaw 0), same seed and iteration limit, through th
 the desired profile in the plate's band at the start, what the plate cast off its trailing end
 (``material_balance.cast_aside_kg``), what lies beside the track at the end (above the initial
 surface outside the band the yawed plate sweeps), what was pushed past the profile's end (above
-the initial surface there, inside that band), the final PE, the iterations and the stop reason.
+the initial surface there, inside that band), the final PE (each run's own measurement, over the
+band its plate levels: the width, times cos(yaw) when yawed), the PE of the true surface over the
+yawed plate's band for both (the same band: a fair comparison), the iterations and the stop
+reason.
 Asserts nothing.
 
 ``--iterations N`` runs both for exactly N iterations (objective 0.1 mm, no progress bound), the
@@ -68,7 +71,12 @@ def books(summary: dict, task, simulation, start: np.ndarray, yaw_rad: float) ->
     excess = np.maximum(start - desired.height_at(x), 0.0)[on_profile].sum() * grid.cell_area_m2
     gain = np.maximum(box.heights_m - start, 0.0) * grid.cell_area_m2
     final = summary.get("final", {})
+    # Both runs' true surface on the same band: the one the yawed plate sweeps (width cos psi).
+    from skillgrade.world_model.metrics import profile_error
+
+    swath = box.height_map().profile_along_x(y0, tool.width_m * math.cos(yaw_rad), (x0, x1))
     return {
+        "true_pe_on_swath_mm": profile_error(swath, desired) * 1e3,
         "excess_kg": excess * rho,
         "cast_aside_kg": summary["material_balance"]["cast_aside_kg"],
         "beside_track_kg": gain[~band].sum() * rho,
@@ -157,7 +165,8 @@ def main() -> None:
                   flush=True)
     a, b = rows["yawed"], rows["square"]
     print(f"final PE: yawed {a['final_pe_mm']:.2f} mm, square {b['final_pe_mm']:.2f} mm "
-          f"(ratio {a['final_pe_mm'] / b['final_pe_mm']:.2f})")
+          f"(ratio {a['final_pe_mm'] / b['final_pe_mm']:.2f}); true surface on the swath: yawed "
+          f"{a['true_pe_on_swath_mm']:.2f} mm, square {b['true_pe_on_swath_mm']:.2f} mm")
 
 
 if __name__ == "__main__":

@@ -29,6 +29,8 @@ most adequate skill).
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, replace
 
 import py_trees
@@ -126,7 +128,7 @@ def build_tree(
         children=_monitors(task, ctx),
     )
     iteration = Sequence("iteration", memory=True, children=[
-        Observe(backend.sensor, ctx.line_y_m, ctx.tool.width_m),
+        Observe(backend.sensor, ctx.line_y_m, levelled_band_m(task, registry)),
         monitors,
         Assess(task.termination, task.metrics, backend.clock, metrics),
         Selector("stop or work", memory=True, children=[
@@ -146,6 +148,16 @@ def tool_attitudes(task: TaskBase, registry: SkillRegistry) -> tuple[tuple[float
     return tuple(sorted({
         attitude for entry in task.skills for attitude in registry.get(entry.name).tool_attitudes_rad(entry.params)
     }))
+
+
+def levelled_band_m(task: TaskBase, registry: SkillRegistry) -> float:
+    """The band (m) across the grading line that every skill's plate levels, over which the profile
+    is measured (``Observe``): the plate's width, times cos(yaw) of the most yawed skill, since a
+    plate yawed by psi sweeps only ``width cos psi`` across the track (issue 15); the rest of its
+    width is the trailing and leading ends' strips, which one side leaves uncut."""
+    width = task.tool_geometry().width_m
+    worst = max((abs(psi) for _, psi in tool_attitudes(task, registry)), default=0.0)
+    return width if worst == 0.0 else width * math.cos(worst)
 
 
 def _monitors(task: TaskBase, ctx: SkillContext) -> list[py_trees.behaviour.Behaviour]:

@@ -115,3 +115,17 @@ def test_a_yaw_the_arm_cannot_hold_is_refused_before_any_motion(monkeypatch):
     check = next(n for n in root.iterate() if n.name == "reachable?")
     assert "at 45 deg, yaw 50 deg (casting right): path unreachable" in check.feedback_message
     assert "at 5 deg:" not in check.feedback_message
+
+
+def test_the_profile_is_read_over_the_band_every_skills_plate_levels():
+    """A plate yawed by psi sweeps width cos psi across the track: the most yawed skill sets the
+    band the profile is averaged over; a square task keeps the plate's width exactly."""
+    registry = builtin_registry()
+    mixed = parse_task(MIXED, registry=registry)
+    width = mixed.tool_geometry().width_m
+    assert tree.levelled_band_m(mixed, registry) == pytest.approx(width * math.cos(math.radians(50)))
+    square = parse_task(MIXED.replace("yaw: 50 deg", "yaw: 0 deg"), registry=registry)
+    assert tree.levelled_band_m(square, registry) == width
+    backend, _ = fake_backend(mixed)
+    observe = next(n for n in build_tree(mixed, backend, registry).iterate() if n.name == "observe")
+    assert observe.band_width_m == tree.levelled_band_m(mixed, registry)

@@ -26,9 +26,9 @@ from skillgrade.run.height_maps import SavedHeightMap
 from skillgrade.run.run_folder import RunFolder
 from skillgrade.run.summary import SummaryBuilder
 from skillgrade.run.telemetry import TelemetryRecorder, motion_phase
-from skillgrade.skills.registry import SkillRegistry
+from skillgrade.skills.registry import SkillRegistry, default_registry
 from skillgrade.task.schema import TaskBase
-from skillgrade.tree import Backend, build_tree
+from skillgrade.tree import Backend, build_tree, levelled_band_m
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess, TaskState
 
@@ -87,6 +87,7 @@ class Runner:
         self.truth = truth
         wm.reset()
         self.root = build_tree(task, backend, registry)
+        self._band_m = levelled_band_m(task, registry or default_registry())
         self.recorder = TelemetryRecorder()
         self.board = BoardAccess(
             "runner",
@@ -176,7 +177,7 @@ class Runner:
     def _write_height_map(self, iteration: int) -> None:
         if self.board.exists(wm.MEASURED_HEIGHT_MAP):
             saved = SavedHeightMap(self.board.get(wm.MEASURED_HEIGHT_MAP), self.task.sandbox.grading_line_y_m,
-                                   self.task.tool_geometry().width_m)
+                                   self._band_m)
             self.folder.write_height_map(iteration, saved)
 
     def _stop_robot(self) -> None:
