@@ -130,31 +130,6 @@ def test_segment_box_distance_matches_dense_sampling():
         np.testing.assert_allclose(_segment_box_distance(a, b, centre, half), dense, atol=1e-4)
 
 
-def test_link_clearance_agrees_with_a_brute_force_check(gen3, gen3_ik):
-    from skillgrade.robot.link_clearance import _segment_box_distance
-
-    rng = np.random.default_rng(2)
-    grid = GridSpec.covering(0.85, 0.66, 0.01)
-    hm = HeightMap(grid, 0.1 + 0.08 * rng.random(grid.shape))
-    clearance = LinkClearance(gen3, hm)
-    xs, ys = np.meshgrid(grid.x_centres_m, grid.y_centres_m)
-    outcomes = []
-    for theta_deg in (20, 50, 80):
-        for x in (0.3, 0.5):
-            q = gen3_ik.solve(ToolPose(x, 0.33, 0.14, math.radians(theta_deg))).q
-            behind = xs < x
-            centre = np.column_stack((xs[behind], ys[behind], hm.z_m[behind] / 2))
-            half = np.column_stack((np.full(centre.shape[0], 0.005),) * 2 + (hm.z_m[behind] / 2,))
-            brute = False
-            for capsule, m in zip(gen3.capsules, gen3.capsule_placements(q)):
-                axis = m.rotation[:, 2] * capsule.half_length_m
-                d = _segment_box_distance(m.translation - axis, m.translation + axis, centre, half)
-                brute |= bool(d.min() < capsule.radius_m)
-            assert clearance.touches(q, x) == brute
-            outcomes.append(brute)
-    assert any(outcomes) and not all(outcomes)
-
-
 def test_theta_min_is_the_smallest_clear_angle():
     """Below the closed-form theta_min by a tenth of a degree, some plate point is buried."""
     rng = np.random.default_rng(11)
@@ -268,17 +243,18 @@ def _behind_yawed_edge(grid, x_c, y_c, psi):
     return (xs - x_c) * math.cos(psi) + (ys - y_c) * math.sin(psi) < 0
 
 
-def test_yawed_link_clearance_agrees_with_a_brute_force_check(gen3, gen3_ik):
-    """With a yaw, 'behind' is behind the vertical plane of the yawed edge through p_control."""
+@pytest.mark.parametrize("psis, seed", [((0.0,), 2), ((YAW, -YAW, math.radians(60)), 3)], ids=["square", "yawed"])
+def test_link_clearance_agrees_with_a_brute_force_check(gen3, gen3_ik, psis, seed):
+    """'Behind' is behind the vertical plane of the (yawed) edge through p_control."""
     from skillgrade.robot.link_clearance import _segment_box_distance
 
-    rng = np.random.default_rng(3)
+    rng = np.random.default_rng(seed)
     grid = GridSpec.covering(0.85, 0.66, 0.01)
     hm = HeightMap(grid, 0.1 + 0.08 * rng.random(grid.shape))
     clearance = LinkClearance(gen3, hm)
     xs, ys = np.meshgrid(grid.x_centres_m, grid.y_centres_m)
     outcomes = []
-    for psi in (YAW, -YAW, math.radians(60)):
+    for psi in psis:
         for theta_deg in (20, 50, 80):
             for x in (0.3, 0.5):
                 q = gen3_ik.solve(ToolPose(x, 0.33, 0.14, math.radians(theta_deg), psi)).q
@@ -292,8 +268,8 @@ def test_yawed_link_clearance_agrees_with_a_brute_force_check(gen3, gen3_ik):
                     brute |= bool(d.min() < capsule.radius_m)
                 assert clearance.touches(q, x, psi, 0.33) == brute
                 outcomes.append(brute)
-                if psi == YAW:  # at zero yaw the half-plane is x < x_control, whatever y
-                    assert clearance.touches(q, x, 0.0, 0.33) == clearance.touches(q, x)
+                if psi == 0.0:  # at zero yaw the half-plane is x < x_control, whatever y
+                    assert clearance.touches(q, x) == brute
     assert any(outcomes) and not all(outcomes)
 
 
