@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from skillgrade.behaviours.insertion import alpha_of_force
+from skillgrade.run.height_maps import read_height_map
 from skillgrade.run.run_folder import read_csv
 from skillgrade.run.runner import Runner
 from skillgrade.simulation import Simulation
@@ -87,3 +88,36 @@ def test_same_seed_same_run_bit_for_bit(tmp_path, result):
         assert (again.folder / name).read_bytes() == (result.folder / name).read_bytes()
     strip = lambda s: {k: v for k, v in s.items() if k not in ("wall_time_s", "realtime_factor")}  # noqa: E731
     assert strip(json.loads((again.folder / "summary.json").read_text())) == strip(result.summary)
+
+
+YAWED = """\
+name: yawed
+seed: 5
+material: {preset: S1}
+desired: {kind: flat, x_range: [25 cm, 55 cm], height: 10 cm}
+initial: {kind: level, pe: 3 cm}
+skills: [{grading: {yaw: 35 deg, cast_side: right}}]
+termination: {max_iterations: 1}
+output: {plots: false}
+"""
+
+
+def test_a_yawed_pass_casts_a_windrow_on_the_named_side(tmp_path):
+    """Issue 15 end to end: the arm holds the yaw through the pass, the plate casts material off its
+    trailing end, and it lies beside the track on the right (-y), not on the left."""
+    result = run(tmp_path, "yawed", YAWED)
+    data = read_csv(result.folder / "telemetry" / "iteration_01.csv")
+    in_pass = data["phase"] == "pass"
+    error = np.degrees(np.abs(data["psi_rad"][in_pass] - data["psi_target_rad"][in_pass]))
+    assert np.percentile(error, 99) <= 1.0
+    books = result.summary["material_balance"]
+    assert books["cast_aside_kg"] > 0.1
+    assert books["box_kg"] + books["spilled_kg"] == pytest.approx(books["box_start_kg"], rel=1e-9)
+    start = read_height_map(result.folder / "heightmaps" / "iteration_00.npz").height_map
+    end = read_height_map(result.folder / "heightmaps" / "iteration_01.npz").height_map
+    y = start.grid.y_centres_m
+    line = parse_task(YAWED).sandbox.grading_line_y_m
+    gain = np.nan_to_num(end.z_m - start.z_m)
+    right = gain[(y < line - 0.08) & (y > line - 0.16)].sum()
+    left = gain[(y > line + 0.08) & (y < line + 0.16)].sum()
+    assert right > 2 * max(left, 0.0) and right > 0
