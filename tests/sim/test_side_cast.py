@@ -211,3 +211,89 @@ def test_a_level_cut_in_s2_casts_what_the_law_predicts():
     assert yawed["cast"] / yawed["cut"] == pytest.approx(predicted, rel=0.3)
     assert yawed["left"] > 3 * yawed["right"]
     assert yawed["end"] < square["end"]
+
+
+# ---------------------------------------------------------------- the other kernels' yawed paths
+def test_the_row_by_row_deposit_is_the_block_oracle_in_each_row():
+    """A yawed footprint's deposit (rows with their own spans and underside) is, row by row, the
+    NumPy deposit of a one-row block (tests/sim/reference/deposit_ref.py)."""
+    from skillgrade.sim.plate_pass import deposit_rows
+    from skillgrade.sim.tracer import NO_TAGS
+    from tests.sim.reference.deposit_ref import deposit_ahead_ref
+
+    rng = np.random.default_rng(5)
+    cell, tan_r, ahead_cells = 0.0025, 0.84, 16
+    for _ in range(100):
+        ny, nx = 24, 80
+        intact = 0.05 + rng.uniform(0, 0.01, (ny, nx))
+        loose = rng.uniform(0, 0.003, (ny, nx)) * (rng.random((ny, nx)) < 0.5)
+        r0, r1 = 4, 20
+        first = np.sort(rng.integers(5, 30, r1 - r0)).astype(np.int64)
+        last = first + rng.integers(0, 12, r1 - r0)
+        plate = 0.052 + np.cumsum(rng.uniform(-0.001, 0.002, (r1 - r0, int((last - first).max()) + 1)), axis=1)
+        volume = rng.uniform(0, 0.02, r1 - r0) * (rng.random(r1 - r0) < 0.8)
+        got, want = loose.copy(), loose.copy()
+        deposit_rows(intact, got, NO_TAGS, r0, r1, first, last, nx, plate, volume, np.zeros(r1 - r0), cell, tan_r,
+                     ahead_cells)
+        for i in range(r1 - r0):
+            n = last[i] - first[i] + 1
+            deposit_ahead_ref(intact, want, slice(r0 + i, r0 + i + 1), slice(first[i], last[i] + 1), plate[i, :n],
+                              volume[i:i + 1], cell, tan_r, ahead_cells * cell)
+        np.testing.assert_array_equal(got, want)
+
+
+def test_the_skewed_window_sweep_is_the_masked_oracle():
+    """Row bounds and held spans (some adjacent spans not meeting, left to the mask) sweep as the
+    NumPy sweep with every cell outside its row's bounds or held made immovable."""
+    from skillgrade.sim.loose_flow import sweep_window_traced_held
+    from tests.sim.reference.loose_flow_ref import traced_sweep
+
+    rng = np.random.default_rng(9)
+    ny, nx = 30, 50
+    for trial in range(20):
+        intact = 0.05 + rng.uniform(0, 0.02, (ny, nx))
+        loose = rng.uniform(0, 0.01, (ny, nx))
+        tags = rng.uniform(0, 1e-3, (ny, nx, 6))
+        x = 0.0025 * np.arange(nx) + 0.00125
+        row_lo = rng.integers(0, 10, ny).astype(np.int64)
+        row_hi = (row_lo + rng.integers(20, 40, ny)).clip(max=nx).astype(np.int64)
+        hold_lo = np.zeros(ny, np.int64)
+        hold_hi = np.zeros(ny, np.int64)
+        held = np.zeros((ny, nx), bool)
+        for r in range(8, 22):  # a skewed footprint, with a jump at row 15 so two spans do not meet
+            hold_lo[r] = 12 + (r - 8) // 2 + (6 if r >= 15 else 0)
+            hold_hi[r] = hold_lo[r] + (4 if r == 15 else 9)
+            held[r, hold_lo[r]:hold_hi[r]] = True
+        inside = (np.arange(nx)[None, :] >= row_lo[:, None]) & (np.arange(nx)[None, :] < row_hi[:, None])
+        order = rng.permutation(8).astype(np.int64)
+        got_l, got_t = loose.copy(), tags.copy()
+        want_l, want_t = loose.copy(), tags.copy()
+        sweep_window_traced_held(intact, got_l, got_t, x, 0, 0, np.empty((ny, nx)), held, row_lo, row_hi, hold_lo,
+                                 hold_hi, order, 0.0025, 0.7, 1e-5)
+        traced_sweep(intact, want_l, want_t, x, 0.0025, 0.7, order, inside & ~held, 1e-5)
+        np.testing.assert_allclose(got_l, want_l, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(got_t, want_t, rtol=0, atol=1e-15)
+
+
+def test_a_yawed_plate_cuts_a_bed_to_its_own_underside():
+    """Pressed into a level bed at 60 deg (steeper than the repose angle: cut, not pressed), the
+    yawed plate leaves every footprint cell at the height of its underside plane over the cell, the
+    plane through the edge rising along (cos psi, sin psi) at tan theta."""
+    psi, theta = 35 * DEG, 60 * DEG
+    box = SandBox(PRESETS["S2"], GRID, 0.25, seed=0)
+    box.fill(0.15)
+    pose = ToolPose(0.20, Y0, 0.05, theta, psi)
+    box.begin_pass(0)
+    box.step(pose, TOOL, 0.025)
+    reach = TOOL.length_m * math.cos(theta)
+    r0, r1, first, last = plate_spans(GRID, pose, TOOL.width_m, reach)
+    h = box.heights_m
+    checked = 0
+    for i, r in enumerate(range(r0, r1)):
+        c = np.arange(first[i], last[i] + 1)
+        s = (GRID.x_centres_m[c] - pose.x_m) * math.cos(psi) + (GRID.y_centres_m[r] - pose.y_m) * math.sin(psi)
+        under = np.maximum(pose.z_m + np.clip(s, 0.0, reach) * math.tan(theta), 0.0)
+        cut = under < 0.15  # where the underside lies in the bed: all of it
+        np.testing.assert_allclose(h[r, c][cut], under[cut], rtol=0, atol=1e-12)
+        checked += int(cut.sum())
+    assert checked == int((last - first + 1).sum())
