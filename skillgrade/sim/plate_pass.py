@@ -47,7 +47,7 @@ def deposit_ahead(
         np.ascontiguousarray(np.broadcast_to(np.asarray(plate_z_m, dtype=float), (n, cols.stop - cols.start))),
         np.asarray(volume_m, dtype=float),
         np.asarray(moment_m2, dtype=float) if traced else np.zeros(len(volume_m)), cell_m, tan_repose,
-        int(math.ceil(ahead_m / cell_m)),
+        np.full(n, int(math.ceil(ahead_m / cell_m)), dtype=np.int64),
     )
 
 
@@ -72,7 +72,7 @@ def deposit_rows(
         volume_m: cut volume per footprint row, as a height over one cell (m).
         moment_m2: first moment of each row's cut's origin x (m^2 over one cell).
         cell_m: cell edge (m); tan_repose: tangent of the loose repose angle (-).
-        ahead_cells: how many cells past the plate's front edge material may go.
+        ahead_cells: per row, how many cells past its front edge material may go (int array).
 
     First the gap under the plate ahead of the last touching cell, then the cells past the plate,
     nearest first, under the heap's envelope (issue 14: the pile at rest): its back face rises from
@@ -81,10 +81,11 @@ def deposit_rows(
     volume (:func:`heap_apex`), so the heap is built at rest and its front never stands steeper
     than the repose angle. What still does not fit (the box's wall) goes to the last cell.
     """
-    width = plate_z_m.shape[1] + max(ahead_cells, 0)
+    most = max(int(ahead_cells.max()), 0) if ahead_cells.size else 0
+    width = plate_z_m.shape[1] + most
     room = np.empty(width)
     fill = np.empty(width)
-    lows = np.empty(max(ahead_cells, 1))
+    lows = np.empty(max(most, 1))
     traced = tags.shape[0] > 0
     drop = cell_m * tan_repose
     furthest = -1
@@ -92,7 +93,7 @@ def deposit_rows(
         r = r0 + i
         c0, c1 = first[i], last[i]
         ncol = c1 - c0 + 1
-        n_ahead = max(min(window_end - (c1 + 1), ahead_cells), 0)
+        n_ahead = max(min(window_end - (c1 + 1), ahead_cells[i]), 0)
         total = ncol + n_ahead
         origin = moment_m2[i] / volume_m[i] if volume_m[i] > 0.0 else 0.0
         # The gap under the plate, only ahead of the last column the plate touches in the row.

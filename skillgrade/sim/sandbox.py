@@ -351,7 +351,7 @@ class SandBox(BoxReadout, Relaxation, PileSettling, Revertible):
             pose.x_m, pose.y_m, pose.x_m + reach, pose.z_m, tan_theta, math.cos(psi), math.sin(psi),
             last is not None, dz_last, dtan_last, conf_k,
             m.compaction_strain, tool.length_m, orders, cell, self._tan_repose, self.tol_m,
-            max(self._heap_end, front) - int(last_cols.min()) + self._heap_slack_cells,
+            self._heap_end, self._heap_slack_cells,
             min(abs(lateral) / cell, 1.0), 1 if lateral >= 0 else -1, self._margin_cells, self._ahead_cells,
             max(math.cos(theta), 1e-3), tool.width_m, *self._bekker, self._wedge_k,
         )

@@ -82,7 +82,7 @@ def cast_along_plate(intact, loose, tags, pre_pass, r0, r1, first, last, ahead_c
         intact, loose, pre_pass: ``(ny, nx)`` box layers (m).
         tags: ``(ny, nx, 6)`` origin tags (empty: not traced), moved in proportion.
         r0, r1, first, last: the footprint (:func:`skillgrade.sim.footprint.plate_spans`).
-        ahead_cells: how far past each row's front the pile is taken (cells).
+        ahead_cells: per row, how far past its front the pile is taken (cells, int array).
         share: the fraction of the pile a sub-step moves by one row (-).
         step: +1 casts towards increasing rows (+y), -1 towards decreasing rows.
     """
@@ -96,7 +96,7 @@ def cast_along_plate(intact, loose, tags, pre_pass, r0, r1, first, last, ahead_c
         rt = r + step
         if rt < 0 or rt >= ny:
             continue  # against the wall: the spill takes what rises over the rim
-        for c in range(last[i] + 1, min(last[i] + 1 + ahead_cells, nx)):
+        for c in range(last[i] + 1, min(last[i] + 1 + ahead_cells[i], nx)):
             rise = intact[r, c] + loose[r, c] - pre_pass[r, c]
             if rise <= 0.0 or loose[r, c] <= 0.0:
                 continue

@@ -31,7 +31,8 @@ def plate_substep(
     intact, loose, tags, peak, ref, plastic, dense, contact, touched, graded, graded_tags, pre_pass, scratch, xc, yc,
     wr0, wr1, wc0, wc1, pr0, pr1, pc0, pc1, r0, r1, first, last,
     x, y, x_end, z, tan_theta, cos_psi, sin_psi, has_last, dz_last, dtan_last, conf_k, strain, bulb_m,
-    orders, cell_m, tan_repose, tol_m, ahead_cells, cast_share, cast_step, margin_cells, window_ahead_cells,
+    orders, cell_m, tan_repose, tol_m, heap_end_col, slack_cells, cast_share, cast_step, margin_cells,
+    window_ahead_cells,
     cos_theta, width_m, bekker_n, k_c, k_phi, k_0, a_u, cohesion_pa, unit_weight, n_c, n_q, n_gamma, tan_delta,
     wedge_k,
 ):
@@ -42,7 +43,8 @@ def plate_substep(
     ``plastic``, ``dense``: the cells' plastic sinkage and compacted volume (m); ``strain``, ``bulb_m``:
     the compaction's bound (:func:`~skillgrade.sim.plate_cut.cut_under_plate`).
     ``orders``: ``(sweeps, 8)`` sub-sweep orders of the window's loose-flow sweeps; ``scratch``: a
-    box-sized float64 plane for their surface. ``ahead_cells``: how far ahead of the front edge the
+    box-sized float64 plane for their surface. ``heap_end_col``, ``slack_cells``: the furthest column
+    this pass's heap reached (-1: none) and how far past it, or past a row's front edge, that row's
     deposit may reach (at most the box's wall); the pile is summed as far. ``cast_share``,
     ``cast_step``: the share of the pile a yawed plate moves by a row towards its trailing end, and
     that direction (:func:`~skillgrade.sim.side_cast.cast_along_plate`; share 0: none).
@@ -65,6 +67,9 @@ def plate_substep(
     sink = np.empty((nrow, width))
     vol_rows = np.empty(nrow)
     moment_rows = np.empty(nrow)
+    ahead_cells = np.empty(nrow, dtype=np.int64)
+    for i in range(nrow):
+        ahead_cells[i] = max(heap_end_col, last[i]) - last[i] + slack_cells
     depth, touching = cut_under_plate(
         intact, loose, tags, peak, ref, plastic, dense, contact, touched, graded, graded_tags, pre_pass, xc, yc,
         wr0, wr1, wc0, wc1, pr0, pr1, pc0, pc1, r0, r1, first, last,
@@ -113,14 +118,14 @@ def plate_substep(
     # edge covers it) or the window's edge.
     nx = intact.shape[1]
     if square:
-        pile_end = min(max(wc1, c1 + 1 + ahead_cells), nx)
+        pile_end = min(max(wc1, c1 + 1 + ahead_cells[0]), nx)
         rise = np.empty((nrow, pile_end - c0))
         pile = pile_rise(intact, loose, pre_pass, r0, r1, c0, pile_end, rise)
     else:
         ends = np.empty(nrow, dtype=np.int64)
         span = 0
         for i in range(nrow):  # to the row's end of the skewed window, or the deposit's reach
-            ends[i] = min(last[i] + 1 + max(window_ahead_cells, ahead_cells), nx)
+            ends[i] = min(last[i] + 1 + max(window_ahead_cells, ahead_cells[i]), nx)
             span = max(span, ends[i] - first[i])
         rise = np.zeros((nrow, span))
         pile = pile_rise_rows(intact, loose, pre_pass, r0, first, ends, rise)

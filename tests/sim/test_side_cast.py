@@ -83,7 +83,8 @@ def test_the_cast_kernel_matches_its_numpy_oracle(step):
     first = last - 8
     want = cast_ref(loose, intact, tags, pre, r0, r1, first, last, 12, 0.3, step)
     got_loose, got_tags = loose.copy(), tags.copy()
-    beside = cast_along_plate(intact, got_loose, got_tags, pre, r0, r1, first, last, 12, 0.3, step)
+    beside = cast_along_plate(intact, got_loose, got_tags, pre, r0, r1, first, last,
+                              np.full(r1 - r0, 12, dtype=np.int64), 0.3, step)
     np.testing.assert_allclose(got_loose, want[0], rtol=0, atol=1e-15)
     np.testing.assert_allclose(got_tags, want[1], rtol=0, atol=1e-15)
     assert beside == pytest.approx(want[2], abs=1e-15) and beside > 0
@@ -234,7 +235,7 @@ def test_the_row_by_row_deposit_is_the_block_oracle_in_each_row():
         volume = rng.uniform(0, 0.02, r1 - r0) * (rng.random(r1 - r0) < 0.8)
         got, want = loose.copy(), loose.copy()
         deposit_rows(intact, got, NO_TAGS, r0, r1, first, last, nx, plate, volume, np.zeros(r1 - r0), cell, tan_r,
-                     ahead_cells)
+                     np.full(r1 - r0, ahead_cells, dtype=np.int64))
         for i in range(r1 - r0):
             n = last[i] - first[i] + 1
             deposit_ahead_ref(intact, want, slice(r0 + i, r0 + i + 1), slice(first[i], last[i] + 1), plate[i, :n],
