@@ -35,6 +35,7 @@ from skillgrade.sim.materials import PRESETS
 from skillgrade.sim.footprint import band, column, plate_spans
 from skillgrade.sim.loose_flow import sweep_window_traced, sweep_window_traced_held
 from skillgrade.sim.sandbox import SandBox
+from skillgrade.sim.substep import skewed_window
 from skillgrade.world_model.generators import natural_cubic_spline
 from skillgrade.world_model.heightmap import GridSpec
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
@@ -175,12 +176,9 @@ def window_sweep_us(box: SandBox, pose: ToolPose, tool: ToolGeometry, repeats: i
     for i in range(r1 - r0):
         held[r0 + i, first[i]:last[i] + 1] = True
     # the window skewed along a yawed plate, as the sub-step sweeps it (sim/substep.py)
-    near = np.clip(np.arange(rows.start, rows.stop) - r0, 0, r1 - r0 - 1)
-    row_lo = np.maximum(first[near] - box._margin_cells - cols.start, 0).astype(np.int64)
-    row_hi = np.minimum(last[near] + 1 + box._ahead_cells - cols.start, cols.stop - cols.start).astype(np.int64)
-    inside = (np.arange(rows.start, rows.stop) >= r0) & (np.arange(rows.start, rows.stop) < r1)
-    hold_lo = np.where(inside, first[near] - cols.start, 0).astype(np.int64)
-    hold_hi = np.where(inside, last[near] + 1 - cols.start, 0).astype(np.int64)
+    row_lo, row_hi, hold_lo, hold_hi = skewed_window(
+        rows.start, rows.stop, cols.start, cols.stop, r0, r1, first, last, box._margin_cells, box._ahead_cells
+    )
     times = []
     start, start_tags = loose.copy(), tags.copy()
     for _ in range(repeats):

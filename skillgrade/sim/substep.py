@@ -49,9 +49,8 @@ def plate_substep(
     ``cast_step``: the share of the pile a yawed plate moves by a row towards its trailing end, and
     that direction (:func:`~skillgrade.sim.side_cast.cast_along_plate`; share 0: none).
     ``margin_cells``, ``window_ahead_cells``: how far behind each footprint row's first cell and
-    ahead of its last a yawed plate's sweeps reach (the window's margin and ahead, in cells: the
-    window skewed along the plate, :func:`~skillgrade.sim.loose_flow.sweep_window_traced_held`). ``cos_theta``
-    ... ``n_gamma``: the plate's Bekker load (:func:`~skillgrade.sim.forces.bekker_normal_load`);
+    ahead of its last a yawed plate's sweeps reach (:func:`skewed_window`). ``cos_theta`` ...
+    ``n_gamma``: the plate's Bekker load (:func:`~skillgrade.sim.forces.bekker_normal_load`);
     ``wedge_k``: the wedge's length per metre of cut depth.
 
     Returns ``(cut depth m, touching, pile m x cells, plate normal load N, plate cells in contact,
@@ -91,18 +90,9 @@ def plate_substep(
     held = contact[wr0:wr1, wc0:wc1]
     c0, c1 = first[0], last[0]  # a square plate's footprint is one block
     if not square:
-        # Each window row reaches the window's margin behind, and its ahead past, the footprint's
-        # nearest row: as much ahead of the plate as a square plate's window holds.
-        row_lo = np.empty(wr1 - wr0, dtype=np.int64)
-        row_hi = np.empty(wr1 - wr0, dtype=np.int64)
-        hold_lo = np.zeros(wr1 - wr0, dtype=np.int64)
-        hold_hi = np.zeros(wr1 - wr0, dtype=np.int64)
-        for rr in range(wr1 - wr0):
-            i = min(max(wr0 + rr - r0, 0), nrow - 1)
-            row_lo[rr] = max(first[i] - margin_cells - wc0, 0)
-            row_hi[rr] = min(last[i] + 1 + window_ahead_cells - wc0, wc1 - wc0)
-            if r0 <= wr0 + rr < r1:
-                hold_lo[rr], hold_hi[rr] = first[i] - wc0, last[i] + 1 - wc0
+        row_lo, row_hi, hold_lo, hold_hi = skewed_window(
+            wr0, wr1, wc0, wc1, r0, r1, first, last, margin_cells, window_ahead_cells
+        )
     for k in range(orders.shape[0]):
         if square:
             sweep_window_traced(
@@ -135,3 +125,24 @@ def plate_substep(
     )
     over_wedge, beyond = split_pile(rise, max(1, int(math.ceil(depth * wedge_k / cell_m))))
     return depth, touching, pile, normal, n_cells, over_wedge, beyond, heap_end, cast
+
+
+@numba.njit(cache=True)
+def skewed_window(wr0, wr1, wc0, wc1, r0, r1, first, last, margin_cells, ahead_cells):
+    """A yawed plate's window, skewed along it, for
+    :func:`~skillgrade.sim.loose_flow.sweep_window_traced_held`: per window row its columns
+    ``[row_lo, row_hi)`` and held span ``[hold_lo, hold_hi)`` (window columns; empty outside the
+    footprint). Each row reaches ``margin_cells`` behind, and ``ahead_cells`` past, the footprint's
+    nearest row: as much of the box around the plate as a square plate's window holds."""
+    n = wr1 - wr0
+    row_lo = np.empty(n, dtype=np.int64)
+    row_hi = np.empty(n, dtype=np.int64)
+    hold_lo = np.zeros(n, dtype=np.int64)
+    hold_hi = np.zeros(n, dtype=np.int64)
+    for rr in range(n):
+        i = min(max(wr0 + rr - r0, 0), r1 - r0 - 1)
+        row_lo[rr] = max(first[i] - margin_cells - wc0, 0)
+        row_hi[rr] = min(last[i] + 1 + ahead_cells - wc0, wc1 - wc0)
+        if r0 <= wr0 + rr < r1:
+            hold_lo[rr], hold_hi[rr] = first[i] - wc0, last[i] + 1 - wc0
+    return row_lo, row_hi, hold_lo, hold_hi
