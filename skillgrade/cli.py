@@ -6,6 +6,8 @@
 - ``skillgrade skills``: the registered skills and their parameters;
 - ``skillgrade preview TASK [--out DIR]``: validate a task and write its desired and initial
   profiles (PNG and JSON) into a run folder, without running anything;
+- ``skillgrade plan TASK [--out DIR]``: print the task's feasibility plan (envelopes, stretches,
+  material budget, PE floor) and write ``plan.json`` and ``plan.png`` into DIR;
 - ``skillgrade tree TASK [--out DIR]``: print the task's behaviour tree and write it as
   ``DIR/tree.dot``, and ``tree.svg`` when graphviz is installed;
 - ``skillgrade run TASK [--out DIR]``: run the task on the embedded simulator, one line per
@@ -62,6 +64,11 @@ def _parser() -> argparse.ArgumentParser:
     preview.add_argument("--out", type=Path, help="run folder (default: the task's output.dir)")
     preview.set_defaults(command=_preview)
 
+    plan = sub.add_parser("plan", help="print a task's feasibility plan and PE floor")
+    plan.add_argument("task", type=Path, metavar="TASK")
+    plan.add_argument("--out", type=Path, help="folder for plan.json / plan.png (default: the task's output.dir)")
+    plan.set_defaults(command=_plan)
+
     tree = sub.add_parser("tree", help="print a task's behaviour tree")
     tree.add_argument("task", type=Path, metavar="TASK")
     tree.add_argument("--out", type=Path, help="folder for tree.dot / tree.svg (default: the task's output.dir)")
@@ -103,7 +110,38 @@ def _validate(args: argparse.Namespace) -> int:
                 print(issue, file=sys.stderr)
         else:
             print(f"{file}: valid")
+            warning = _objective_warning(file)
+            if warning:
+                print(f"{file}: warning: {warning}", file=sys.stderr)
     return status
+
+
+def _objective_warning(file: Path) -> str | None:
+    """The plan's warning about the task's PE objective (a warning: the file stays valid)."""
+    from skillgrade.planning.plan import objective_warning, plan_task
+    from skillgrade.task import load_task
+
+    task = load_task(file)
+    return objective_warning(task, plan_task(task))
+
+
+def _plan(args: argparse.Namespace) -> int:
+    from skillgrade.planning.plan import objective_warning, plan_task, write_plan
+    from skillgrade.report.plan_plot import plot_plan
+
+    task = _load(args.task)
+    if task is None:
+        return EXIT_INVALID
+    out = args.out or Path(task.run_dir)
+    plan = plan_task(task)
+    print(f"{task.name}: " + "\n".join(plan.lines()))
+    warning = objective_warning(task, plan)
+    if warning:
+        print(f"warning: {warning}")
+    path = write_plan(out, plan)
+    figure = plot_plan(out / "plan.png", plan, f"{task.name}: feasibility plan (PE floor {plan.pe_floor_mm:.2f} mm)")
+    print(f"wrote {path} and {figure}")
+    return EXIT_OK
 
 
 def _schema(args: argparse.Namespace) -> int:

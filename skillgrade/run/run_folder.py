@@ -7,6 +7,7 @@ folder with every completed iteration and its stop reason::
     DIR/
       task.yaml                    the task file as run
       summary.json                 per-iteration records, final figures, events, stop reason
+      plan.json                    the feasibility plan (skillgrade.planning), written at the start
       profiles/iteration_NN.csv    x_m, z_m of the measured profile (00 = initial), desired_m
       telemetry/iteration_NN.csv   one row per control cycle (t, x, z, setpoint, theta, ...)
       heightmaps/iteration_NN.npz  the observed height map (00 = initial; :mod:`.height_maps`)

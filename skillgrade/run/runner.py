@@ -22,6 +22,7 @@ from typing import Any
 
 import py_trees
 
+from skillgrade.planning.plan import objective_warning, plan_task, write_plan
 from skillgrade.run.height_maps import SavedHeightMap
 from skillgrade.run.run_folder import RunFolder
 from skillgrade.run.summary import SummaryBuilder
@@ -93,13 +94,19 @@ class Runner:
             "runner",
             read=(wm.TASK_STATE, wm.HISTORY, wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.EVENTS, wm.MEASURED_HEIGHT_MAP),
         )
-        self.summary = SummaryBuilder(task, self.board)
+        self.plan = plan_task(task)
+        write_plan(self.folder.root, self.plan)
+        self.summary = SummaryBuilder(task, self.board, self.plan)
         self._written = -1  # highest iteration whose files are written (0 = initial observation)
 
     def run(self) -> RunResult:
         """Tick the tree to its end; returns the final summary (also in ``summary.json``)."""
         wall_start = time.perf_counter()
         reason, message = None, None
+        self.echo(f"{self.task.name}: {self.plan.headline()}")
+        warning = objective_warning(self.task, self.plan)
+        if warning:
+            self.echo(f"warning: {warning}")
         # The tree, models and world are built and live for the whole run: moving them out of the
         # garbage collector's generations keeps its pauses out of the control cycles.
         gc.collect()

@@ -1,6 +1,7 @@
 """``summary.json`` and the terminal lines of a run (paper Tables II-IV: the numbers per run).
 
-The summary holds the task's name and seed, one record per iteration, the final figures (PE, Ra,
+The summary holds the task's name and seed, the feasibility plan's floors, stretches and budget
+(``plan``, :mod:`skillgrade.planning`; ``final.pe_above_floor_mm`` is the final PE less the floor), one record per iteration, the final figures (PE, Ra,
 iterations, robot execution time, force-limit violations, peak force, deepest undercut), the
 detected events beside the simulator's ground truth, the stop reason, and simulated time, wall
 time and their ratio.
@@ -15,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 
+from skillgrade.planning.plan import FeasibilityPlan
 from skillgrade.task.schema import TaskBase
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess, IterationRecord
@@ -25,9 +27,10 @@ from skillgrade.world_model.profile import Profile
 class SummaryBuilder:
     """Collects what the run folder's summary needs, as the run goes."""
 
-    def __init__(self, task: TaskBase, board: BoardAccess) -> None:
+    def __init__(self, task: TaskBase, board: BoardAccess, plan: FeasibilityPlan | None = None) -> None:
         self.task = task
         self.board = board
+        self.plan = plan
         self.profiles: dict[int, Profile] = {}
 
     def add_profile(self, iteration: int, measured: Profile) -> None:
@@ -63,6 +66,7 @@ class SummaryBuilder:
             "iterations": [_record_dict(r) for r in records],
             "final": self._final(records),
             "detected_events": events,
+            "plan": None if self.plan is None else self.plan.summary_dict(),
         }
 
     def _initial_pe_mm(self) -> float | None:
@@ -79,8 +83,10 @@ class SummaryBuilder:
         forces = [r.max_force_n for r in records]
         metrics = self.task.metrics
         cut = undercut(last, desired, metrics.undercut_tolerance)
+        pe_mm = profile_error(last, desired) * 1e3
         return {
-            "pe_mm": profile_error(last, desired) * 1e3,
+            "pe_mm": pe_mm,
+            "pe_above_floor_mm": None if self.plan is None else pe_mm - self.plan.pe_floor_mm,
             "ra_mm": roughness(last, metrics.ra_window) * 1e3,
             "iterations": len(records),
             "exec_time_s": float(sum(r.duration_s for r in records)),

@@ -7,7 +7,8 @@ higher than the stable height of a cohesive slope (Culmann's planar wedge, e.g. 
     H_c(i) = 4 c sin(i) cos(phi) / (gamma (1 - cos(i - phi))),
 
 which for a vertical face (i = 90 deg) is ``(4 c / gamma) tan(45 deg + phi/2)``. Dry sand (c = 0)
-holds no face steeper than the repose angle. The face height is measured from the cell down its
+holds no face steeper than the repose angle (the formula lives in
+:mod:`skillgrade.world_model.slope_stability`, shared with the feasibility plan). The face height is measured from the cell down its
 steep descent to the toe; loose flow (:mod:`skillgrade.sim.loose_flow`) then carries the failed
 material away. What fails is tagged FAILED with the failing cell's x (:mod:`skillgrade.sim.tracer`:
 the collapses of paper Sec. V-B, Fig. 8c, are read from where it goes).
@@ -30,20 +31,12 @@ from skillgrade.sim.loose_flow import F2 as _F2
 from skillgrade.sim.loose_flow import F3 as _F3
 from skillgrade.sim.loose_flow import SQRT2 as _SQRT2
 from skillgrade.sim.tracer import FAILED, MOMENT, NO_TAGS, NO_X
+from skillgrade.world_model.slope_stability import culmann_stable_height_m
 
 _B2 = boolean[:, :]
 _NO_MASK = np.zeros((0, 0), dtype=np.bool_)  # "every cell movable"
 
-
-def culmann_stable_height_m(
-    slope_rad: np.ndarray, cohesion_pa: float, phi_rad: float, unit_weight_n_m3: float
-) -> np.ndarray:
-    """Culmann's critical height (m) of a planar slope at ``slope_rad`` (rad); inf at or below phi."""
-    i = np.asarray(slope_rad, dtype=float)
-    denom = unit_weight_n_m3 * (1.0 - np.cos(i - phi_rad))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        h = 4.0 * cohesion_pa * np.sin(i) * math.cos(phi_rad) / denom
-    return np.where(i > phi_rad + 1e-9, h, np.inf)
+__all__ = ["culmann_stable_height_m", "fail_intact"]
 
 
 @functools.lru_cache(maxsize=16)
