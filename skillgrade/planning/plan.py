@@ -117,14 +117,24 @@ class FeasibilityPlan:
         return out
 
 
+def _angle_cap_rad(angle: Any) -> float | None:
+    """The largest plate angle (rad) a skill's ``angle`` block allows: a fixed-mode skill's
+    ``fixed_angle``, an adaptive one's ``max_angle``, a plain number as it is; None if none."""
+    if isinstance(angle, (int, float)):
+        return float(angle)
+    if getattr(angle, "mode", None) == "fixed" and getattr(angle, "fixed_angle", None) is not None:
+        return float(angle.fixed_angle)
+    cap = getattr(angle, "max_angle", None)
+    return None if cap is None else float(cap)
+
+
 def tool_limits(task: Any) -> ToolLimits:
     """The plate's length and the largest angle cap and yaw any of the task's skills allows."""
     theta, yaw = None, 0.0
     for entry in task.skills:
         params = entry.params
-        angle = getattr(params, "angle", None)
-        if angle is not None:
-            cap = angle.fixed_angle if getattr(angle, "mode", "adaptive") == "fixed" else angle.max_angle
+        cap = _angle_cap_rad(getattr(params, "angle", None))
+        if cap is not None:
             theta = cap if theta is None else max(theta, cap)
         yaw = max(yaw, abs(float(getattr(params, "yaw", 0.0) or 0.0)))
     return ToolLimits(task.tool_geometry().length_m, DEFAULT_THETA_MAX_RAD if theta is None else theta, yaw)
