@@ -10,6 +10,7 @@ matplotlib.use("Agg")  # headless: plots go to files only
 import matplotlib.pyplot as plt  # noqa: E402
 
 from skillgrade.planning.plan import FeasibilityPlan  # noqa: E402
+from skillgrade.report.profiles_plot import save_profile_axes  # noqa: E402
 
 
 def plot_plan(path: Path, plan: FeasibilityPlan, title: str) -> Path:
@@ -23,13 +24,4 @@ def plot_plan(path: Path, plan: FeasibilityPlan, title: str) -> Path:
     for stretches, colour in ((plan.material_stretches, "tab:orange"), (plan.tool_stretches, "tab:blue")):
         for s in stretches:
             axes.axvspan(s.x_start_m * 1e3, s.x_end_m * 1e3, color=colour, alpha=0.15, lw=0)
-    axes.set_xlabel("x along the grading line [mm]")
-    axes.set_ylabel("height above box floor [mm]")
-    axes.set_title(title)
-    axes.grid(alpha=0.3)
-    axes.legend(loc="best", fontsize=8)
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path)
-    plt.close(figure)
-    return path
+    return save_profile_axes(figure, axes, title, path)

@@ -31,6 +31,12 @@ def plot_profiles(
         axes.fill_between(desired.x_m * 1e3, profile.height_at(desired.x_m) * 1e3, desired.z_m * 1e3,
                           where=below, color="tab:red", alpha=0.25, lw=0)
     axes.plot(desired.x_m * 1e3, desired.z_m * 1e3, "k--", lw=1.6, label="desired")
+    return save_profile_axes(figure, axes, title, path)
+
+
+def save_profile_axes(figure, axes, title: str, path: Path) -> Path:
+    """Label ``axes`` as a profile along the grading line (mm), title it, write ``figure`` to
+    ``path`` (PNG) and close it; returns ``path``."""
     axes.set_xlabel("x along the grading line [mm]")
     axes.set_ylabel("height above box floor [mm]")
     axes.set_title(title)
