@@ -86,7 +86,7 @@ def _parser() -> argparse.ArgumentParser:
     from skillgrade.experiments.suite import DEFAULT_SEEDS
 
     experiments = sub.add_parser("experiments", help="run an experiment suite and write its report")
-    experiments.add_argument("suite", help="suite name (tasks/NAME/suite.json) or a suite file")
+    experiments.add_argument("suite", help="a registered suite, a tables suite name (tasks/NAME/suite.json) or a suite file")
     experiments.add_argument("--out", type=Path, required=True, help="report folder")
     experiments.add_argument("--jobs", type=int, default=2, help="parallel processes (default 2)")
     experiments.add_argument("--seeds", type=int, default=DEFAULT_SEEDS,

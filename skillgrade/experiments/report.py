@@ -17,9 +17,9 @@ from typing import Any
 import numpy as np
 
 from skillgrade.experiments import findings, monitor_quality, tables
-from skillgrade.experiments.execute import jobs_for, run_all
+from skillgrade.experiments.execute import run_all
 from skillgrade.experiments.figures import write_figures
-from skillgrade.experiments.suite import DEFAULT_SEEDS, TABLES, Suite, load_suite
+from skillgrade.experiments.suite import DEFAULT_SEEDS, TABLES, Suite
 
 TITLES = {
     "table2": "Table II: force-limit violations (%), Experiment 1.1",
@@ -30,13 +30,15 @@ TITLES = {
 
 
 def run_suite(name: str, out: Path, jobs: int = 2, seeds: int = DEFAULT_SEEDS, run_plots: bool = False) -> Path:
-    """Run suite ``name`` and write its report into ``out``; the report's path. ``run_plots``: every
-    run folder draws its own plots too."""
+    """Run the suite ``name`` (:func:`skillgrade.experiments.registry.resolve_suite`: a registered
+    suite, or a tables suite by name or path) and write its report into ``out``; the report's path.
+    ``run_plots``: every run folder draws its own plots too."""
+    from skillgrade.experiments.registry import resolve_suite
+
+    kind = resolve_suite(name)
     started = time.perf_counter()
-    suite, task_dir = load_suite(name)
-    summaries = run_all(jobs_for(suite, task_dir, out, seeds, run_plots), jobs)
-    wall_s = time.perf_counter() - started
-    return write_report(out, suite, summaries, wall_s, jobs, seeds, step_x_m(suite, task_dir))
+    summaries = run_all(kind.jobs(out, seeds, run_plots), jobs)
+    return kind.report(out, summaries, time.perf_counter() - started, jobs, seeds)
 
 
 def step_x_m(suite: Suite, task_dir: Path) -> float | None:
