@@ -65,7 +65,11 @@ class TrackRules(py_trees.behaviour.Behaviour):
             self.board.get(keys.ANGLE).theta_rad,
             plan.yaw_rad,
         )
-        self.robot.send_joint_velocity(self.ik.velocity_towards(state.q, target.pose, self.dt_s))
+        # A yawed plate drives the arm to a joint limit in the material (the Gen3's shoulder at
+        # steep angles): there the other joints take over the task (DlsIk, resolve_at_limits), or
+        # the tool would sit centimetres off its target. A square pass tracks as it always did.
+        resolve = plan.yaw_rad != 0.0
+        self.robot.send_joint_velocity(self.ik.velocity_towards(state.q, target.pose, self.dt_s, resolve or None))
         return Status.SUCCESS
 
 

@@ -113,16 +113,17 @@ class DlsIk:
         return pin.log6(current.actInv(target)).vector
 
     def velocity_towards(
-        self, q: np.ndarray, target: ToolPose | pin.SE3, dt_s: float
+        self, q: np.ndarray, target: ToolPose | pin.SE3, dt_s: float, resolve_at_limits: bool | None = None
     ) -> np.ndarray:
         """Joint velocities (rad/s, ``nv``) moving the tool towards ``target`` in one cycle.
 
         The result respects the joint velocity limits and does not carry a bounded joint past its
         position limit (minus the margin) within ``dt_s`` (s); where such a limit binds, with
-        ``resolve_at_limits`` the other joints take over the task and the posture (module
-        docstring). ``target``'s yaw
-        ``psi_rad`` is part of the 6-D target like its other coordinates.
+        ``resolve_at_limits`` (this call's, else the solver's) the other joints take over the task
+        and the posture (module docstring). ``target``'s yaw ``psi_rad`` is part of the 6-D target
+        like its other coordinates.
         """
+        resolve = self.resolve_at_limits if resolve_at_limits is None else resolve_at_limits
         goal = target if isinstance(target, pin.SE3) else self._target.of(target)
         rate = self.gain / dt_s
         if self.posture_gain_per_s <= 0:  # no posture to leak: the clipped step converges anyway
@@ -138,7 +139,7 @@ class DlsIk:
             sol, posture, q, self._bounded, self._bounded_q, self._lo, self._hi, self._vmax, dt_s,
             self._pinned,
         )
-        if not (binds and self.resolve_at_limits):
+        if not (binds and resolve):
             return dq
         return self._with_pinned_joints(q, err, jac, posture, rate, clipped, dt_s)
 

@@ -154,3 +154,35 @@ def test_tare_zeroes_the_drifting_estimate_in_free_air(rig, arm_model):
     raw.tick_once()
     assert reader.get(keys.FORCE).magnitude_n < 0.25 * drifted
     assert reader.get(keys.FORCE).magnitude_n < 3.0
+
+
+class RecordingIk:
+    """The real IK, recording the ``resolve_at_limits`` each tracking step asks for."""
+
+    def __init__(self, ik):
+        self.ik = ik
+        self.asked = []
+
+    def velocity_towards(self, q, target, dt_s, resolve_at_limits=None):
+        self.asked.append(resolve_at_limits)
+        return self.ik.velocity_towards(q, target, dt_s, resolve_at_limits)
+
+    def __getattr__(self, name):
+        return getattr(self.ik, name)
+
+
+@pytest.mark.parametrize("yaw_deg, asked", [(0.0, None), (35.0, True)])
+def test_a_yawed_pass_re_solves_at_joint_limits_and_a_square_one_tracks_as_before(rig, arm_model, yaw_deg, asked):
+    """A yawed plate drives the Gen3's shoulder to its limit at steep angles: its passes ask the IK to
+    hand the task to the other joints there; a square pass keeps the solver's own setting."""
+    arm, ik, _ = rig
+    recording = RecordingIk(ik)
+    board_with(pass_plan=keys.PassPlan(1, 0.3, 0.5, 0.33, flat(0.15), yaw_rad=math.radians(yaw_deg)),
+               progress_speed=0.02, insertion=keys.InsertionCommand(0.15, 0.0, 1.0, "free"),
+               angle=keys.AngleCommand(math.radians(30), 0.0, 1.0, True))
+    cycle = py_trees.composites.Sequence("cycle", memory=False, children=[
+        ReadSensors(arm, arm_model, log_force=False), TrackRules(arm, recording, DT, ToolMotionLimits()),
+    ])
+    for _ in range(5):
+        cycle.tick_once()
+    assert recording.asked == [asked] * 5
