@@ -40,19 +40,21 @@ def _assert_same(a: dict, b: dict) -> None:
             assert a[k] == b[k], k
 
 
-def _pushing_box(small_box, settle=False) -> tuple[SandBox, list[ToolPose]]:
+def _pushing_box(small_box, settle=False, psi_deg=0.0) -> tuple[SandBox, list[ToolPose]]:
     box = SandBox(PRESETS["S2"], small_box, seed=2)
     box.settle_pile = settle
     x = small_box.x_centres_m[None, :]
     box.fill(0.08 + 0.01 * np.sin(x / 0.03) + 0.0 * small_box.y_centres_m[:, None], 0.002)
-    poses = [ToolPose(0.05 + k * 0.00075, 0.15, 0.072, math.radians(45 - 10 * math.sin(k / 20))) for k in range(140)]
+    poses = [ToolPose(0.05 + k * 0.00075, 0.15, 0.072, math.radians(45 - 10 * math.sin(k / 20)), math.radians(psi_deg))
+             for k in range(140)]
     return box, poses
 
 
+@pytest.mark.parametrize("psi_deg", [0.0, 35.0])  # a yawed plate's side-cast and skewed window are saved too
 @pytest.mark.parametrize("settle", [False, True])  # with the pile's settling, its region is saved too
 @pytest.mark.parametrize("at", [0, 60, 139])  # the first step begins the pass (whole arrays)
-def test_restore_takes_a_step_back_bit_for_bit_and_the_repeat_is_the_same(small_box, at, settle):
-    box, poses = _pushing_box(small_box, settle)
+def test_restore_takes_a_step_back_bit_for_bit_and_the_repeat_is_the_same(small_box, at, settle, psi_deg):
+    box, poses = _pushing_box(small_box, settle, psi_deg)
     for p in poses[:at]:
         box.step(p, TOOL, 0.025)
     before = _snapshot(box)
@@ -61,14 +63,15 @@ def test_restore_takes_a_step_back_bit_for_bit_and_the_repeat_is_the_same(small_
     after = _snapshot(box)
     box.restore(token)
     _assert_same(_snapshot(box), before)
-    box.step(ToolPose(poses[at].x_m + 0.002, poses[at].y_m, poses[at].z_m - 0.001, poses[at].theta_rad), TOOL, 0.025)
+    box.step(ToolPose(poses[at].x_m + 0.002, poses[at].y_m, poses[at].z_m - 0.001, poses[at].theta_rad,
+                      poses[at].psi_rad), TOOL, 0.025)
     box.restore(token)  # a trial further on, taken back too
     _assert_same(_snapshot(box), before)
     f2 = box.step(poses[at], TOOL, 0.025)
     assert (f1.fx_n, f1.fy_n, f1.fz_n) == (f2.fx_n, f2.fy_n, f2.fz_n)
     _assert_same(_snapshot(box), after)
     # and the pass goes on as one never checkpointed
-    twin, _ = _pushing_box(small_box, settle)
+    twin, _ = _pushing_box(small_box, settle, psi_deg)
     for p in poses[: at + 1]:
         twin.step(p, TOOL, 0.025)
     for p in poses[at + 1 : at + 20]:
