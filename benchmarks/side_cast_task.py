@@ -38,6 +38,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from skillgrade.sim.footprint import swept_half_width_m
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # the law's share lives with its test
 
@@ -61,7 +63,7 @@ def books(summary: dict, task, simulation, start: np.ndarray, yaw_rad: float) ->
     tool = task.tool_geometry()
     y0 = task.sandbox.grading_line_y_m
     theta = math.radians(45)
-    half = tool.width_m / 2 * math.cos(yaw_rad) + tool.length_m * math.cos(theta) * math.sin(abs(yaw_rad))
+    half = swept_half_width_m(tool.width_m, tool.length_m * math.cos(theta), yaw_rad)
     y = grid.y_centres_m[:, None] + 0 * grid.x_centres_m[None, :]
     x = grid.x_centres_m[None, :] + 0 * y
     band = np.abs(y - y0) <= half
@@ -101,7 +103,7 @@ def level_cut(yaws_deg: list[float]) -> None:
 
     grid, tool, theta = GridSpec.covering(0.85, 0.66, 0.0025), ToolGeometry(), math.radians(45)
     widest = math.radians(max(abs(y) for y in yaws_deg))
-    half = tool.width_m / 2 * math.cos(widest) + tool.length_m * math.cos(theta) * math.sin(widest)
+    half = swept_half_width_m(tool.width_m, tool.length_m * math.cos(theta), widest)
     y, x = grid.y_centres_m[:, None], grid.x_centres_m[None, :]
     track = np.broadcast_to(np.abs(y - 0.33) <= half, grid.shape)
     square_end = None

@@ -67,6 +67,13 @@ def footprint_extent(pose: ToolPose, width_m: float, reach_m: float) -> tuple[tu
     return (min(xs), max(xs)), (min(ys), max(ys))
 
 
+def swept_half_width_m(width_m: float, reach_m: float, psi_rad: float) -> float:
+    """How far (m) the plate's footprint reaches across the track from ``p_control``, on its farther
+    side: ``width / 2`` square, ``width / 2 cos psi + reach sin |psi|`` yawed (its trailing corner,
+    :func:`footprint_extent`). Outside this band, on either side, lies what the plate never swept."""
+    return width_m / 2 * math.cos(psi_rad) + reach_m * math.sin(abs(psi_rad))
+
+
 def plate_spans(grid: GridSpec, pose: ToolPose, width_m: float, reach_m: float) -> tuple[int, int, np.ndarray, np.ndarray]:
     """The cells under the plate: rows ``r0:r1`` and, per row, its first and last column
     (inclusive), ``(r0, r1, first, last)``.

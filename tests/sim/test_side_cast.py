@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from skillgrade.sim.footprint import plate_spans
+from skillgrade.sim.footprint import footprint_extent, plate_spans, swept_half_width_m
 from skillgrade.sim.forces import ContactForce
 from skillgrade.sim.materials import PRESETS
 from skillgrade.sim.sandbox import YAW_SQUARE_RAD, SandBox
@@ -63,10 +63,23 @@ def test_yawed_spans_match_the_sampled_rectangle(psi_deg):
     assert area <= cells <= area + 2 * (TOOL.width_m + reach) / GRID.cell_m + 4
 
 
-def test_a_square_plate_keeps_its_block():
-    pose = ToolPose(0.2, Y0, 0.05, 30 * DEG)
+def test_a_square_plate_keeps_its_block_of_the_sampled_rectangle():
+    """Square, the spans are one block: the band's rows and the columns holding the edge and the
+    front, as the sampled rectangle has them."""
+    pose = ToolPose(0.2013, Y0 + 0.0011, 0.05, 30 * DEG)
     r0, r1, first, last = plate_spans(GRID, pose, TOOL.width_m, 0.08)
+    ref = spans_ref(GRID, pose, TOOL.width_m, 0.08)
+    assert sorted(ref) == list(range(r0, r1))
+    assert {ref[r] for r in ref} == {(int(first[0]), int(last[0]))}
     assert len(set(first)) == 1 and len(set(last)) == 1
+
+
+@pytest.mark.parametrize("psi_deg", [0.0, 20.0, -35.0, 60.0])
+def test_the_swept_half_width_is_the_footprints_farther_side(psi_deg):
+    pose = ToolPose(0.2, Y0, 0.05, 30 * DEG, psi_deg * DEG)
+    _, (y_lo, y_hi) = footprint_extent(pose, TOOL.width_m, 0.08)
+    half = swept_half_width_m(TOOL.width_m, 0.08, pose.psi_rad)
+    assert half == pytest.approx(max(Y0 - y_lo, y_hi - Y0), abs=1e-12)
 
 
 # ---------------------------------------------------------------- the kernel
@@ -109,7 +122,7 @@ def level_pass(psi_deg, material="S2", depth=0.03, x0=0.08, x1=0.28, level=0.10,
 def sides(box, before, psi_deg=35.0):
     """Material gained (m^3) beyond the band a plate yawed by ``psi_deg`` sweeps, on +y and -y."""
     d = (box.heights_m - before) * GRID.cell_area_m2
-    half = TOOL.width_m / 2 * math.cos(abs(psi_deg) * DEG) + TOOL.length_m * math.cos(45 * DEG) * math.sin(abs(psi_deg) * DEG)
+    half = swept_half_width_m(TOOL.width_m, TOOL.length_m * math.cos(45 * DEG), psi_deg * DEG)
     y = GRID.y_centres_m
     return d[y > Y0 + half].sum(), d[y < Y0 - half].sum()
 
@@ -198,7 +211,7 @@ def test_a_level_cut_in_s2_casts_what_the_law_predicts():
         box.end_pass()
         d = (box.heights_m - before) * grid.cell_area_m2
         y, x = grid.y_centres_m[:, None], grid.x_centres_m[None, :]
-        half = TOOL.width_m / 2 * math.cos(psi) + TOOL.length_m * math.cos(45 * DEG) * math.sin(psi)
+        half = swept_half_width_m(TOOL.width_m, TOOL.length_m * math.cos(45 * DEG), psi)
         track = np.abs(y - 0.33) <= half
         out[p] = {
             "cut": -d[(d < 0) & track & (x <= 0.60)].sum(),
