@@ -112,6 +112,10 @@ def cut_under_plate(
     square = sin_psi == 0.0
     xs = np.empty(zp.shape)  # the footprint point's distance along the normal, plus x (m)
     for i in range(nrow):
+        if square and i > 0:  # a square plate's rows are its first row's
+            xs[i, :] = xs[0, :]
+            zp[i, :] = zp[0, :]
+            continue
         for j in range(last[i] - first[i] + 1):
             c = first[i] + j
             xn = xc[c] if square else x + (xc[c] - x) * cos_psi + (yc[r0 + i] - y) * sin_psi
@@ -137,10 +141,13 @@ def cut_under_plate(
 
     descending = False
     if has_last:
-        for i in range(nrow):
+        for i in range(1 if square else nrow):  # a square plate's rows are alike
             for j in range(last[i] - first[i] + 1):
                 if -(dz_last + (xs[i, j] - x) * dtan_last) > 0:
                     descending = True
+                    break
+            if descending:
+                break
     touching_any = False
     cut = np.empty(zp.shape[1])
     for i in range(nrow):
