@@ -11,16 +11,9 @@ from skillgrade.run.run_folder import read_csv
 from skillgrade.run.runner import Runner
 from skillgrade.simulation import Simulation
 from skillgrade.task import parse_task
+from tests.short_task import short_task
 
-TASK = """\
-name: short
-seed: 5
-material: {preset: S2}
-desired: {kind: flat, x_range: [30 cm, 42 cm], height: 10 cm}
-initial: {kind: offset, pe: 1.2 cm}
-skills: [{grading: {}}]
-termination: {max_iterations: 2}
-"""
+TASK = short_task(2)
 
 
 def run(tmp_path, name="run", text=TASK):

@@ -9,19 +9,11 @@ from skillgrade.experiments import registry
 from skillgrade.experiments.execute import Job
 from skillgrade.experiments.registry import SuiteKind, register_suite, resolve_suite, unregister_suite
 from skillgrade.experiments.report import run_suite
+from tests.short_task import short_task
 
 ROOT = Path(__file__).resolve().parents[2]
 
-SHORT = """\
-name: tiny
-seed: 5
-material: {preset: S2}
-desired: {kind: flat, x_range: [30 cm, 40 cm], height: 10 cm}
-initial: {kind: offset, pe: 1 cm}
-skills: [{grading: {}}]
-termination: {max_iterations: 1}
-output: {plots: false}
-"""
+SHORT = short_task(1, plots=False)
 
 
 def test_the_paper_suite_resolves_by_name_and_by_path(monkeypatch):

@@ -10,6 +10,7 @@ from skillgrade.planning import plan_task
 from skillgrade.run.runner import Runner
 from skillgrade.simulation import Simulation
 from skillgrade.task import load_task, parse_task
+from tests.short_task import short_task
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 
@@ -65,15 +66,7 @@ def test_cli_plan_prints_and_writes(tmp_path, capsys):
     assert (tmp_path / "plan.png").stat().st_size > 0
 
 
-SHORT = """\
-name: short
-seed: 5
-material: {preset: S2}
-desired: {kind: flat, x_range: [30 cm, 42 cm], height: 10 cm}
-initial: {kind: offset, pe: 1.2 cm}
-skills: [{grading: {}}]
-termination: {max_iterations: 1}
-"""
+SHORT = short_task(1)
 
 
 def test_a_run_writes_its_plan_and_states_the_floor_first(tmp_path):
