@@ -21,7 +21,7 @@ Run: ``.venv/bin/python benchmarks/side_cast_task.py [tasks/examples/side_cast.y
 10 mm/s in 40 Hz steps, at each yaw of ``--yaws`` (deg), and prints the cut volume, what left the
 trailing end, what lies beside the track on each side (outside the band the plate sweeps at the
 largest yaw), the pile past the cut's end relative to the square plate's, the share the law
-predicts (``tests/sim/test_side_cast.py``: parcels leaving once the plate has advanced ``u / k``),
+predicts (``side_cast.level_cut_cast_share``: parcels leaving once the plate has advanced ``u / k``),
 the mean lateral force over the second half, and the step's median cost.
 """
 
@@ -30,7 +30,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -41,7 +40,6 @@ import yaml
 from skillgrade.sim.footprint import swept_half_width_m
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))  # the law's share lives with its test
 
 
 def run(text: str, out: Path) -> tuple[dict, object]:
@@ -96,10 +94,9 @@ def books(summary: dict, task, simulation, start: np.ndarray, yaw_rad: float) ->
 def level_cut(yaws_deg: list[float]) -> None:
     from skillgrade.sim.materials import PRESETS
     from skillgrade.sim.sandbox import SandBox
-    from skillgrade.sim.side_cast import side_flow_per_advance
     from skillgrade.world_model.heightmap import GridSpec
     from skillgrade.world_model.tool import ToolGeometry, ToolPose
-    from tests.sim.test_side_cast import law_share
+    from skillgrade.sim.side_cast import level_cut_cast_share
 
     grid, tool, theta = GridSpec.covering(0.85, 0.66, 0.0025), ToolGeometry(), math.radians(45)
     widest = math.radians(max(abs(y) for y in yaws_deg))
@@ -126,8 +123,8 @@ def level_cut(yaws_deg: list[float]) -> None:
         square_end = end if square_end is None else square_end
         left = d[np.broadcast_to(y > 0.33 + half, d.shape)].sum()
         right = d[np.broadcast_to(y < 0.33 - half, d.shape)].sum()
-        k = side_flow_per_advance(psi, PRESETS["S2"].tool_friction_angle_rad)
-        law = law_share(abs(k), 0.45, tool.width_m, tool.length_m * math.cos(theta), abs(psi)) if k else 0.0
+        law = level_cut_cast_share(psi, PRESETS["S2"].tool_friction_angle_rad, 0.45, tool.width_m,
+                                   tool.length_m * math.cos(theta))
         print(f"yaw {yaw_deg:5.1f} deg: cut {cut * 1e6:6.0f} cm3, cast off the end {box.cast_volume_m3 / cut:6.1%} "
               f"(law {law:5.1%}), beside left {left / cut:6.1%} right {right / cut:6.1%}, "
               f"end pile {end / square_end:6.1%} of square, fy {np.mean(fy[900:]):6.1f} N, "

@@ -42,6 +42,7 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
 from skillgrade.sim.forces import ContactForce
 from skillgrade.sim.tracer import N_FIELDS
@@ -54,6 +55,24 @@ def side_flow_per_advance(psi_rad: float, delta_rad: float) -> float:
     if slide <= 0.0:
         return 0.0
     return math.copysign(math.cos(psi_rad) * math.sin(slide) / math.cos(delta_rad), psi_rad)
+
+
+def level_cut_cast_share(psi_rad: float, delta_rad: float, cut_length_m: float, width_m: float, reach_m: float) -> float:
+    """The share (-) of a level cut ``cut_length_m`` (m) long that the law sends off the trailing end
+    by the cut's end: a parcel cut at distance ``u`` (m, across the track) from the trailing corner
+    leaves once the plate has advanced ``u / k`` past it, the parcels cut evenly along the cut and
+    across the edge (``width_m`` (m) wide, at ``reach_m sin psi`` to ``reach_m sin psi + width_m cos
+    psi`` from the corner; ``reach_m``: the plate's length times cos theta). What the kernel's
+    row-to-row transfer, with the relaxation around it, should come near (the tests, and
+    ``benchmarks/side_cast_task.py --cut``)."""
+    k = abs(side_flow_per_advance(psi_rad, delta_rad))
+    if k == 0.0:
+        return 0.0
+    psi = abs(psi_rad)
+    x = np.linspace(0.0, cut_length_m, 2001)
+    u0, w = reach_m * math.sin(psi), width_m * math.cos(psi)
+    u = np.linspace(u0, u0 + w, 2001)
+    return float(np.mean((cut_length_m - x)[:, None] * k >= u[None, :]))
 
 
 def force_turn_rad(psi_rad: float, delta_rad: float) -> float:

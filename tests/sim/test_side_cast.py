@@ -10,7 +10,9 @@ from skillgrade.sim.footprint import footprint_extent, plate_spans, swept_half_w
 from skillgrade.sim.forces import ContactForce
 from skillgrade.sim.materials import PRESETS
 from skillgrade.sim.sandbox import YAW_SQUARE_RAD, SandBox
-from skillgrade.sim.side_cast import cast_along_plate, force_turn_rad, side_flow_per_advance, turned
+from skillgrade.sim.side_cast import (
+    cast_along_plate, force_turn_rad, level_cut_cast_share, side_flow_per_advance, turned,
+)
 from skillgrade.world_model.heightmap import GridSpec
 from skillgrade.world_model.tool import ToolGeometry, ToolPose
 from tests.sim.reference.side_cast_ref import cast_ref, spans_ref
@@ -38,6 +40,16 @@ def test_side_flow_grows_with_yaw_to_its_maximum_and_falls_with_friction():
     assert side_flow_per_advance(35 * DEG, 15 * DEG) > side_flow_per_advance(35 * DEG, 25 * DEG)
     # the closed form at 35 deg: cos 35 sin 15 / cos 20
     assert side_flow_per_advance(35 * DEG, DELTA) == pytest.approx(0.2256, abs=1e-4)
+
+
+def test_the_level_cut_share_is_none_while_sticking_and_grows_with_yaw_and_length():
+    reach = TOOL.length_m * math.cos(45 * DEG)
+    assert level_cut_cast_share(DELTA, DELTA, 0.45, TOOL.width_m, reach) == 0.0
+    shares = [level_cut_cast_share(p * DEG, DELTA, 0.45, TOOL.width_m, reach) for p in (25, 35, 45)]
+    assert 0 < shares[0] < shares[1] < shares[2] < 1
+    longer = [level_cut_cast_share(35 * DEG, DELTA, length, TOOL.width_m, reach) for length in (2.0, 10.0)]
+    assert shares[1] < longer[0] < longer[1] and longer[1] > 0.95  # what is cut last is what stays
+    assert level_cut_cast_share(-35 * DEG, DELTA, 0.45, TOOL.width_m, reach) == shares[1]
 
 
 def test_the_cast_side_follows_the_sign_of_the_yaw():
@@ -182,16 +194,6 @@ def test_the_cast_share_follows_the_law_against_yaw():
 
 
 # ---------------------------------------------------------------- the issue's level cut
-def law_share(k, length_m, width_m, reach_m, psi):
-    """The share of a level cut the law sends off the trailing end: a parcel cut at distance ``u``
-    (m, across the track) from the plate's trailing corner leaves once the plate has advanced
-    ``u / k`` past it; parcels cut uniformly along the cut and across the edge."""
-    x = np.linspace(0.0, length_m, 2001)
-    u0, w = reach_m * math.sin(psi), width_m * math.cos(psi)
-    u = np.linspace(u0, u0 + w, 2001)
-    return float(np.mean((length_m - x)[:, None] * k >= u[None, :]))
-
-
 def test_a_level_cut_in_s2_casts_what_the_law_predicts():
     """The issue's cut: 3 cm over 45 cm in S2 at 35 deg, in the 85 x 66 cm box. What leaves the
     trailing end is the law's share within 30 %, the windrow lies on the cast side, and the pile at
@@ -221,7 +223,7 @@ def test_a_level_cut_in_s2_casts_what_the_law_predicts():
             "end": d[track & (x > 0.60 + TOOL.length_m)].sum(),
         }
     yawed, square = out[psi], out[0.0]
-    predicted = law_share(side_flow_per_advance(psi, DELTA), 0.45, TOOL.width_m, TOOL.length_m * math.cos(45 * DEG), psi)
+    predicted = level_cut_cast_share(psi, DELTA, 0.45, TOOL.width_m, TOOL.length_m * math.cos(45 * DEG))
     assert yawed["cast"] / yawed["cut"] == pytest.approx(predicted, rel=0.3)
     assert yawed["left"] > 3 * yawed["right"]
     assert yawed["end"] < square["end"]
