@@ -177,7 +177,7 @@ def window_sweep_us(box: SandBox, pose: ToolPose, tool: ToolGeometry, repeats: i
         held[r0 + i, first[i]:last[i] + 1] = True
     # the window skewed along a yawed plate, as the sub-step sweeps it (sim/substep.py)
     row_lo, row_hi, hold_lo, hold_hi = skewed_window(
-        rows.start, rows.stop, cols.start, cols.stop, r0, r1, first, last, box._margin_cells, box._ahead_cells
+        rows.start, rows.stop, cols.start, cols.stop, r0, r1, first, last, box._margin_cells, box._heap_slack_cells
     )
     times = []
     start, start_tags = loose.copy(), tags.copy()

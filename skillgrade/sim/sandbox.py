@@ -151,12 +151,12 @@ class SandBox(BoxReadout, Relaxation, PileSettling, Revertible):
         self._graded_tags = new_tags(shape)  # the tags as the trailing edge left each graded cell
         self._pre_pass = np.zeros(shape)
         self._scratch = np.zeros(shape)  # the relaxation's surface in the tool window (m)
-        #: How far past the heap's front (or the window) a sub-step's deposit may reach, in cells: a
-        #: sub-step moves the plate half a cell, its heap's front a few cells at most.
+        #: The window's reach ahead of the plate in cells: how far past the heap's front (or the
+        #: window) a sub-step's deposit may reach (a sub-step moves the plate half a cell, its heap's
+        #: front a few cells at most), and how far a yawed plate's skewed window reaches past each
+        #: row's front (sim/substep.py), which reaches ``_margin_cells`` behind it.
         self._heap_slack_cells = int(math.ceil(self.window_ahead_m / grid.cell_m))
-        # A yawed plate's window, skewed along it (sim/substep.py), in cells.
         self._margin_cells = int(math.ceil(self.window_margin_m / grid.cell_m))
-        self._ahead_cells = int(math.ceil(self.window_ahead_m / grid.cell_m))
         self._heap_end = -1  # the furthest column this pass's heap reached
         self._slip = 0.0  # friction mobilised along x, in [-1, 1] (Janosi-Hanamoto, see step)
         self._bekker = bekker_constants(material)
@@ -352,7 +352,8 @@ class SandBox(BoxReadout, Relaxation, PileSettling, Revertible):
             last is not None, dz_last, dtan_last, conf_k,
             m.compaction_strain, tool.length_m, orders, cell, self._tan_repose, self.tol_m,
             self._heap_end, self._heap_slack_cells,
-            min(abs(lateral) / cell, 1.0), 1 if lateral >= 0 else -1, self._margin_cells, self._ahead_cells,
+            min(abs(lateral) / cell, 1.0), 1 if lateral >= 0 else -1, self._margin_cells,
+            self._heap_slack_cells,
             max(math.cos(theta), 1e-3), tool.width_m, *self._bekker, self._wedge_k,
         )
         self._footprint = (r0, r1, int(first_cols.min()), front + 1)
