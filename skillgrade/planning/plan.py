@@ -4,7 +4,12 @@ The combined envelope is the higher of the material envelope
 (:mod:`~skillgrade.planning.material_envelope`) and the tool envelope
 (:mod:`~skillgrade.planning.tool_envelope`): no surface below it both stands and can be left by the
 plate, so its PE against the desired profile (eq. 1, :func:`skillgrade.world_model.metrics.profile_error`)
-is a floor no iteration can beat. It is 0 where the material holds the target and the plate fits it.
+is the best any surface at or above the desired profile can do. It is 0 where the material holds
+the target and the plate fits it. It is not a bound on every run: a face that fails spreads to
+both sides of the desired line, and a surface partly below the target can read a lower PE than
+any surface above it (``tasks/examples/step_short_dry.yaml``, a 3 cm step in dry S1: floor
+7.14 mm, the run ends at 5.12 mm). A bound over every surface the material holds would be the least-squares
+projection of the target onto the slope limits.
 
 The inputs are the task's declarations only: ``task.material.material()`` is the declared material
 (a preset of :data:`skillgrade.sim.materials.PRESETS` with the task's overrides: a parameter table,
@@ -184,4 +189,5 @@ def objective_warning(task: Any, plan: FeasibilityPlan) -> str | None:
     if objective_mm >= plan.pe_floor_mm:
         return None
     return (f"termination.pe_objective {objective_mm:.2f} mm lies below the plan's PE floor "
-            f"{plan.pe_floor_mm:.2f} mm: no iteration can reach it (skillgrade plan shows why)")
+            f"{plan.pe_floor_mm:.2f} mm, the best a surface at or above the desired profile can do "
+            f"(skillgrade plan shows why)")

@@ -81,4 +81,4 @@ def test_a_run_writes_its_plan_and_states_the_floor_first(tmp_path):
     assert set(summary["plan"]) >= {"material_stretches", "tool_stretches", "budget"}
     final = summary["final"]
     assert final["pe_above_floor_mm"] == pytest.approx(final["pe_mm"] - plan["pe_floor_mm"])
-    assert final["pe_above_floor_mm"] >= 0  # the floor is never above what a run reaches
+    assert final["pe_above_floor_mm"] >= 0  # the floor is 0 here: the field's sign, not the bound

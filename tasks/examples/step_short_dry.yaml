@@ -1,0 +1,13 @@
+# yaml-language-server: $schema=../task.schema.json
+# A 3 cm step in dry sand S1 over 25 cm: the face cannot stand, and where it fails it spreads to
+# both sides of the desired line. The feasibility plan's floor (skillgrade plan) is the best a
+# surface at or above the desired profile can do, 7.14 mm; the run ends below it, at 5.12 mm,
+# because part of its face lies under the target (README, "Command line").
+name: step_short_dry
+seed: 4
+material: {preset: S1}
+desired: {kind: step, x_range: [25 cm, 50 cm], step_at: 37.5 cm, height_before: 11 cm, height_after: 8 cm}
+initial: {kind: offset, pe: 1.5 cm}
+skills: [{grading: {}}]
+termination: {max_iterations: 4}
+output: {dir: runs/step_short_dry}
