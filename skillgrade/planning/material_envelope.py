@@ -11,8 +11,10 @@ steeper than phi_r falling the same way; its height H is the drop from its top t
 holds when H <= H_c(i) at its mean slope i, and then stays as desired. Otherwise it is laid back to
 the steepest slope whose Culmann height is at least H (phi_r for dry material) and the passes
 propagate that limit. The face height after laying back is taken as the desired one (exact over a
-level toe, a close bound otherwise); the mean slope is the optimistic choice, so that the floor
-stays a lower bound of what a run reaches.
+level toe, a close bound otherwise); the mean slope is the optimistic choice, so that the envelope
+errs low. Its PE is the best of a surface at or above the desired profile, not a bound on every run
+(a failed face spreads below the desired line too): the bound is the stable projection,
+:mod:`~skillgrade.planning.stable_projection`.
 """
 
 from __future__ import annotations

@@ -15,7 +15,8 @@ steeper plate clears more over a shorter footprint, so theta_max is the best ang
 This fills valleys narrower than the plate's footprint and the foot of flanks steeper than
 theta_max; theta_min does not enter (a flatter plate never reaches lower). The test is on the
 samples (no interpolation between them); the arm's own theta_max (its links) is ignored, which
-can only lower the envelope, so the floor stays a lower bound.
+can only lower the envelope. A run can still undercut here, so the envelope bounds only runs that
+stay at or above the desired profile and is left out of the PE floor (:mod:`~skillgrade.planning.plan`).
 """
 
 from __future__ import annotations

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from skillgrade.planning.material_envelope import MaterialLimits, material_envelope
+from skillgrade.planning.stable_projection import stable_projection
 from skillgrade.planning.tool_envelope import ToolLimits, tool_envelope
 from skillgrade.sim.materials import PRESETS
 
@@ -98,3 +99,12 @@ def test_yaw_stretches_the_profile_along_the_plate():
     square, _ = tool_envelope(X, rising, ToolLimits(0.1, math.radians(60)))
     yawed, _ = tool_envelope(X, rising, ToolLimits(0.1, math.radians(60), math.radians(35)))
     assert np.all(yawed <= square + 1e-12) and np.any(yawed < square - 1e-4)
+
+
+def test_the_envelope_is_no_bound_where_a_failed_face_spreads_below_the_desired_line():
+    z = ramp(50, 0.04)
+    env, _ = material_envelope(X, z, limits("S1"))
+    projection = stable_projection(X, z, limits("S1"), 0.0025)
+    assert np.all(env >= z)  # the envelope never goes below; the projection goes both ways
+    assert np.any(projection < z - 0.005) and np.any(projection > z + 0.005)
+    assert np.sqrt(np.mean((projection - z) ** 2)) < 0.75 * np.sqrt(np.mean((env - z) ** 2))
