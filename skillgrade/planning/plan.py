@@ -144,7 +144,8 @@ class FeasibilityPlan:
         """How far the stable projection moves the desired profile, below and above it."""
         gap = self.stable_target.z_m - self.desired.z_m
         moved = int(np.count_nonzero(np.abs(gap) > CHANGE_TOL_M))
-        return (f"  stable projection: slopes up to {steepest_deg:.1f} deg between cells stand; {moved} sample(s) moved, "
+        return (f"  stable projection: slopes up to {steepest_deg:.1f} deg between cells stand; "
+                f"{moved} sample(s) moved, "
                 f"up to {max(-gap.min(initial=0.0), 0.0) * 1e3:.1f} mm below the desired and "
                 f"{max(gap.max(initial=0.0), 0.0) * 1e3:.1f} mm above")
 

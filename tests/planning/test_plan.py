@@ -121,7 +121,8 @@ def test_cli_plan_prints_and_writes(tmp_path, capsys):
     data = json.loads((tmp_path / "plan.json").read_text())
     assert data["pe_floor_mm"] > 5 and len(data["material_stretches"]) == 1
     assert data["pe_floor_mm"] < data["envelope_pe_mm"]
-    assert len(data["profiles"]["envelope_m"]) == len(data["profiles"]["stable_target_m"]) == len(data["profiles"]["x_m"])
+    profiles = data["profiles"]
+    assert len(profiles["envelope_m"]) == len(profiles["stable_target_m"]) == len(profiles["x_m"])
     assert "stable projection: slopes up to 33.2 deg between cells stand" in out
     assert (tmp_path / "plan.png").stat().st_size > 0
 
