@@ -156,8 +156,14 @@ def _skills(args: argparse.Namespace) -> int:
     from skillgrade.skills.describe import describe_skill
     from skillgrade.skills.registry import default_registry
 
-    for description in default_registry():
+    skills = list(default_registry())
+    for description in [d for d in skills if d.recovery is None]:
         print(describe_skill(description))
+    recoveries = sorted((d for d in skills if d.recovery is not None), key=lambda d: (d.recovery.priority, d.name))
+    if recoveries:
+        print("recovery skills (a task's recovery.skills, offered in this order by default):")
+        for description in recoveries:
+            print(describe_skill(description))
     return EXIT_OK
 
 

@@ -17,7 +17,9 @@
                  |- done?
                  '- execute (Sequence, memory)
                      |- begin iteration       a fresh force log
+                     |- adapt objectives      recoveries that change the working target (retarget)
                      '- select skill (Selector, memory)
+                         |- <recovery> branch   <recovery>? (trigger on an untried stretch) -> pass -> finish
                          |- <skill> branch (Sequence, memory)
                          |   <skill>? (not exhausted, pre-conditions) -> subtree -> finish iteration
                          '- no skill applies      stop: no_progress, with every guard's reason
@@ -25,6 +27,13 @@
 A skill branch is guarded by its pre-conditions on the world model; the first one that holds runs,
 in the order the task lists them (paper Sec. VII: the assessment between iterations selects the
 most adequate skill).
+
+With ``recovery`` on (issue 16) the task's recovery skills come first, in the order it lists them:
+each is guarded by its trigger (the monitors' events and the feasibility plan) on a stretch it has
+not yet been started on, so a run never stops for lack of progress while a recovery is called for
+and untried there. A recovery that only changes the working target runs in ``adapt objectives``,
+before the selection, and costs no iteration; one that is a pass of its own takes the iteration.
+With recovery off the tree is the paper's, node for node.
 """
 
 from __future__ import annotations
@@ -42,8 +51,10 @@ from skillgrade.behaviours.motion import move_to
 from skillgrade.behaviours.monitors.accumulation_shift import AccumulationShiftMonitor
 from skillgrade.behaviours.monitors.collapse import CollapseMonitor
 from skillgrade.behaviours.observe import Observe, SurfaceSensor
+from skillgrade.behaviours.recovery import RecoveryGuard
 from skillgrade.behaviours.setup import CheckReachable, LoadWorldModel
 from skillgrade.clock import Clock
+from skillgrade.planning.plan import FeasibilityPlan, plan_task
 from skillgrade.robot.dispenser import MaterialDispenser
 from skillgrade.robot.ik import DlsIk
 from skillgrade.robot.interface import RobotInterface
@@ -74,7 +85,8 @@ class Backend:
 
 
 def skill_context(task: TaskBase, backend: Backend) -> SkillContext:
-    """The :class:`SkillContext` of ``task`` on ``backend``."""
+    """The :class:`SkillContext` of ``task`` on ``backend``; its ``pass_params`` are the first
+    task skill's that has the pass rules (insertion, angle and speed), for the recoveries' passes."""
     limits = task.robot.limits
     box_height = task.sandbox.size[2]
     safe = box_height + SAFE_CLEARANCE_M
@@ -95,17 +107,24 @@ def skill_context(task: TaskBase, backend: Backend) -> SkillContext:
         safe_height_m=safe,
         box_length_m=task.sandbox.size[0],
         dispenser=backend.dispenser,
+        pass_params=next((e.params for e in task.skills if _has_pass_rules(e.params)), None),
     )
 
 
+def _has_pass_rules(params: object) -> bool:
+    return all(hasattr(params, rule) for rule in ("insertion", "angle", "speed"))
+
+
 def build_tree(
-    task: TaskBase, backend: Backend, registry: SkillRegistry | None = None
+    task: TaskBase, backend: Backend, registry: SkillRegistry | None = None, plan: FeasibilityPlan | None = None
 ) -> py_trees.behaviour.Behaviour:
-    """The root of ``task``'s tree on ``backend``."""
+    """The root of ``task``'s tree on ``backend``; ``plan`` is the task's feasibility plan (made
+    here from the task's declarations when not given)."""
     registry = registry or default_registry()
     ctx = skill_context(task, backend)
+    plan = plan or plan_task(task)
     setup = Sequence("setup", memory=True, children=[
-        LoadWorldModel(task.desired_profile()),
+        LoadWorldModel(task.desired_profile(), plan),
         CheckReachable(backend.arm, ctx.ik, ctx.line_y_m, tool_attitudes(task, registry)),
         move_to("lift", ctx.robot, ctx.arm, ctx.ik, ctx.clock, ctx.dt_s, ctx.motion_limits,
                 lambda pose: replace(pose, z_m=max(pose.z_m, ctx.safe_height_m))),
@@ -122,6 +141,7 @@ def build_tree(
         branches.append(Sequence(f"{entry.name} branch", memory=True, children=[
             guard, description.builder()(entry.params, ctx), FinishIteration(backend.clock),
         ]))
+    adapt, recoveries = _recovery_branches(task, registry, ctx)
     monitors = py_trees.composites.Parallel(
         "monitors",
         policy=py_trees.common.ParallelPolicy.SuccessOnAll(),
@@ -130,33 +150,89 @@ def build_tree(
     iteration = Sequence("iteration", memory=True, children=[
         Observe(backend.sensor, ctx.line_y_m, levelled_band_m(task, registry)),
         monitors,
-        Assess(task.termination, task.metrics, backend.clock, metrics),
+        Assess(task.termination, task.metrics, backend.clock, metrics, recovery=bool(task.recovery.entries())),
         Selector("stop or work", memory=True, children=[
             IsDone(),
             Sequence("execute", memory=True, children=[
                 BeginIteration(),
-                Selector("select skill", memory=True, children=[*branches, NoSkillApplies(guards)]),
+                *adapt,
+                Selector("select skill", memory=True, children=[*recoveries, *branches, NoSkillApplies(guards)]),
             ]),
         ]),
     ])
     return Sequence("task", memory=True, children=[setup, UntilDone(iteration)])
 
 
+def _recovery_branches(
+    task: TaskBase, registry: SkillRegistry, ctx: SkillContext
+) -> tuple[list[py_trees.behaviour.Behaviour], list[py_trees.behaviour.Behaviour]]:
+    """The ``adapt objectives`` node (empty without a recovery that only changes the working
+    target) and the recovery branches of the selection, in the task's order."""
+    adapt, branches = [], []
+    objectives = task.objectives()
+    for entry in offered_recoveries(task, registry):
+        description = registry.get(entry.name)
+        limit = ctx.pass_params.insertion.force_limit if ctx.pass_params is not None else None
+        guard = RecoveryGuard(description, entry.params, ctx.clock, limit, objectives)
+        action = description.builder()(entry.params, ctx)
+        if description.recovery.moves_robot:
+            branches.append(Sequence(f"{entry.name} branch", memory=True, children=[
+                guard, action, FinishIteration(ctx.clock)]))
+        else:
+            adapt.append(Selector(f"{entry.name} or not", memory=True, children=[
+                Sequence(f"{entry.name} branch", memory=True, children=[guard, action]),
+                py_trees.behaviours.Success(f"no {entry.name}"),
+            ]))
+    if adapt:
+        adapt = [Sequence("adapt objectives", memory=True, children=adapt)]
+    return adapt, branches
+
+
+def offered_recoveries(task: TaskBase, registry: SkillRegistry) -> list:
+    """The task's recovery entries the tree offers: none with recovery off, and none that needs
+    the pass rules of a skill the task does not have (a plugin skill of its own kind)."""
+    passes = any(_has_pass_rules(e.params) for e in task.skills)
+    return [e for e in task.recovery.entries() if passes or not registry.get(e.name).recovery.needs_pass_rules]
+
+
+def recovery_line(task: TaskBase, registry: SkillRegistry) -> str:
+    """One terminal line: whether the run recovers, and with which skills."""
+    entries = task.recovery.entries()
+    if not entries:
+        return "recovery: off"
+    offered = [e.name for e in offered_recoveries(task, registry)]
+    left = [e.name for e in entries if e.name not in offered]
+    return (f"recovery: on ({', '.join(offered) or 'none offered'})"
+            + (f"; not offered, no task skill has pass rules: {', '.join(left)}" if left else ""))
+
+
 def tool_attitudes(task: TaskBase, registry: SkillRegistry) -> tuple[tuple[float, float], ...]:
     """The distinct ``(theta, psi)`` plate angles and yaws (rad) of every skill the task lists,
-    sorted: what setup checks the desired path's reachability at."""
-    return tuple(sorted({
+    sorted: what setup checks the desired path's reachability at. A recovery that yaws the plate
+    (``cast_aside``) makes a pass of the first skill with pass rules (``SkillContext.pass_params``)
+    at its own yaw, so that skill's angles are checked at that yaw too."""
+    attitudes = {
         attitude for entry in task.skills for attitude in registry.get(entry.name).tool_attitudes_rad(entry.params)
-    }))
+    }
+    passes = next((e for e in task.skills if _has_pass_rules(e.params)), None)
+    angles = set(registry.get(passes.name).tool_angles_rad(passes.params)) if passes is not None else set()
+    for entry in offered_recoveries(task, registry):
+        yaw = registry.get(entry.name).tool_yaw_rad(entry.params)
+        if yaw != 0.0:
+            attitudes |= {(theta, yaw) for theta in angles}
+    return tuple(sorted(attitudes))
 
 
 def levelled_band_m(task: TaskBase, registry: SkillRegistry) -> float:
     """The band (m) across the grading line that every skill's plate levels, over which the profile
     is measured (``Observe``): the plate's width, times cos(yaw) of the most yawed skill, since a
     plate yawed by psi sweeps only ``width cos psi`` across the track (issue 15); the rest of its
-    width is the trailing and leading ends' strips, which one side leaves uncut."""
+    width is the trailing and leading ends' strips, which one side leaves uncut. Recoveries do not
+    count: a yawed recovery pass (``cast_aside``) is followed by the task's own passes, which level
+    their whole band again."""
     width = task.tool_geometry().width_m
-    worst = max((abs(psi) for _, psi in tool_attitudes(task, registry)), default=0.0)
+    worst = max((abs(psi) for entry in task.skills
+                 for _, psi in registry.get(entry.name).tool_attitudes_rad(entry.params)), default=0.0)
     return width if worst == 0.0 else width * math.cos(worst)
 
 

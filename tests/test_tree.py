@@ -98,8 +98,16 @@ termination: {pe_objective: 2 mm, min_progress: 0.5 mm, max_iterations: 2}
 
 def test_setup_checks_each_skills_angles_at_its_own_yaw_once():
     registry = builtin_registry()
-    attitudes = tool_attitudes(parse_task(MIXED, registry=registry), registry)
+    attitudes = tool_attitudes(parse_task(MIXED + "recovery: {enabled: false}\n", registry=registry), registry)
     expected = [[5, 0], [45, -50], [60, -50]]  # not smoothing's 5 deg at grading's yaw
+    assert np.degrees(attitudes).round(6).tolist() == expected
+
+
+def test_setup_also_checks_the_casting_recovery_at_its_yaw_with_the_pass_skills_angles():
+    registry = builtin_registry()
+    attitudes = tool_attitudes(parse_task(MIXED, registry=registry), registry)
+    # cast_aside: grading's 45 and 60 deg at its own 45 deg casting left; never smoothing's 5 deg
+    expected = [[5, 0], [45, -50], [45, 45], [60, -50], [60, 45]]
     assert np.degrees(attitudes).round(6).tolist() == expected
 
 

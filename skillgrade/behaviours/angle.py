@@ -76,7 +76,7 @@ class AngleRule(py_trees.behaviour.Behaviour):
         self.angle_bounds = bounds
         self.board = BoardAccess(
             name,
-            read=(keys.TOOL_STATE, wm.MEASURED_LINE, wm.DESIRED_PROFILE, keys.PASS_PLAN),
+            read=(keys.TOOL_STATE, wm.MEASURED_LINE, wm.TARGET_PROFILE, keys.PASS_PLAN),
             write=(keys.ANGLE,),
         )
         self._plan: keys.PassPlan | None = None
@@ -89,7 +89,7 @@ class AngleRule(py_trees.behaviour.Behaviour):
             self._plan, self._cutting = plan, True
         x = state.pose.x_m
         z_mes = measured_height_at(self.board.get(wm.MEASURED_LINE), x)
-        excess = None if z_mes is None else float(z_mes - height_at(self.board.get(wm.DESIRED_PROFILE), x))
+        excess = None if z_mes is None else float(z_mes - height_at(self.board.get(wm.TARGET_PROFILE), x))
         if self.params.mode == "fixed":
             theta_min, theta_max = 0.0, np.pi / 2
         else:

@@ -7,8 +7,13 @@ After each observation the assessment computes the profile error PE (eq. 1) and 
 - ``no_progress``: the last iteration improved PE by less than dPE_min (the paper's rule). With
   several skills the rule is per skill: a skill whose iteration did not improve its own metric
   (PE by dPE_min, or Ra for a finishing skill) is exhausted and not selected again, and the loop
-  stops once every skill of the task is;
+  stops once every skill of the task is. With recovery on (issue 16) the assessment leaves that
+  stop to the skill selection, which first offers the recovery skills whose trigger holds;
 - ``max_iterations``: the safety bound on iterations is reached.
+
+PE drives the objective and the progress rule against the working target (``TARGET_PROFILE``,
+the desired profile unless a recovery retargeted a stretch); the iteration's record keeps PE
+against both.
 
 It also closes the record of the iteration that just ended: PE, Ra, robot time, force-limit
 violations (Table II) and peak force from the pass's force log, and the events the monitors found.
@@ -38,17 +43,20 @@ def made_progress(state: TaskState, metric: str, rules: TerminationSpec) -> bool
     return state.pe_history_m[-2] - state.pe_history_m[-1] >= rules.min_progress
 
 
-def stop_reason(state: TaskState, skills: tuple[str, ...], rules: TerminationSpec) -> tuple[str, str] | None:
+def stop_reason(
+    state: TaskState, skills: tuple[str, ...], rules: TerminationSpec, recovery: bool = False
+) -> tuple[str, str] | None:
     """``(reason, message)`` to stop after the latest observation, or None to go on.
 
     ``state`` holds the PE and Ra of every observation (the initial one first) and the skills
-    already exhausted; ``skills`` are the task's skills.
+    already exhausted; ``skills`` are the task's skills. With ``recovery`` the exhaustion of every
+    skill is not a stop here: the selection decides it, after the recoveries.
     """
     pe, ra = state.pe_history_m[-1], state.ra_history_m[-1]
     if pe < rules.pe_objective and (rules.ra_objective is None or ra < rules.ra_objective):
         return "objective", f"PE {pe * 1e3:.2f} mm < {rules.pe_objective * 1e3:.2f} mm" + (
             f" and Ra {ra * 1e3:.3f} mm < {rules.ra_objective * 1e3:.3f} mm" if rules.ra_objective else "")
-    if skills and set(skills) <= set(state.exhausted):
+    if not recovery and skills and set(skills) <= set(state.exhausted):
         return "no_progress", "the last iteration of every skill gained less than its minimum progress"
     if state.iteration >= rules.max_iterations:
         return "max_iterations", f"{state.iteration} iterations done"
@@ -69,6 +77,7 @@ class Assess(py_trees.behaviour.Behaviour):
         metrics: MetricsSpec,
         clock: Clock,
         progress_metrics: dict[str, str],
+        recovery: bool = False,
         name: str = "assess",
     ) -> None:
         super().__init__(name)
@@ -76,27 +85,30 @@ class Assess(py_trees.behaviour.Behaviour):
         self.metrics = metrics
         self.clock = clock
         self.progress_metrics = progress_metrics  # skill name -> "pe" or "ra"
+        self.recovery = recovery
         self.board = BoardAccess(
             name,
-            read=(wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.FORCE_LOG, wm.EVENTS, wm.SELECTION),
+            read=(wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.TARGET_PROFILE, wm.FORCE_LOG, wm.EVENTS, wm.SELECTION),
             write=(wm.TASK_STATE, wm.HISTORY),
         )
 
     def update(self) -> py_trees.common.Status:
         measured = self.board.get(wm.MEASURED_PROFILE)
         desired = self.board.get(wm.DESIRED_PROFILE)
+        target = self.board.get_or(wm.TARGET_PROFILE, desired)
         state = self.board.get_or(wm.TASK_STATE, TaskState())
         history = self.board.get_or(wm.HISTORY, [])
-        pe = profile_error(measured, desired)
+        pe = profile_error(measured, target)
         ra = roughness(measured, self.metrics.ra_window)
         state.pe_history_m.append(pe)
         state.ra_history_m.append(ra)
         if state.iteration > len(history):
-            record = self._record(state.iteration, measured, desired, pe, ra)
+            record = self._record(state.iteration, measured, desired, profile_error(measured, desired), ra)
+            record.pe_working_m = pe
             history.append(record)
             if not made_progress(state, self.progress_metrics.get(record.skill, "pe"), self.rules):
                 state.exhausted.append(record.skill)
-        decision = stop_reason(state, tuple(self.progress_metrics), self.rules)
+        decision = stop_reason(state, tuple(self.progress_metrics), self.rules, self.recovery)
         reason = decision[0] if decision else None
         if decision is not None:
             state.stop(*decision)

@@ -50,14 +50,14 @@ class ReleaseRule(py_trees.behaviour.Behaviour):
         self.overfill = overfill
         self.board = BoardAccess(
             name,
-            read=(keys.TOOL_STATE, keys.PROGRESS_SPEED, wm.DESIRED_PROFILE, wm.MEASURED_PROFILE),
+            read=(keys.TOOL_STATE, keys.PROGRESS_SPEED, wm.TARGET_PROFILE, wm.MEASURED_PROFILE),
             write=(keys.RELEASE_RATE,),
         )
 
     def update(self) -> Status:
         pose = self.board.get(keys.TOOL_STATE).pose
         front_m = pose.x_m + self.tool.length_m * math.cos(pose.theta_rad)
-        deficit = deficit_at(self.board.get(wm.DESIRED_PROFILE), self.board.get(wm.MEASURED_PROFILE), front_m)
+        deficit = deficit_at(self.board.get(wm.TARGET_PROFILE), self.board.get(wm.MEASURED_PROFILE), front_m)
         rate = (1.0 + self.overfill) * self.tool.width_m * deficit * self.board.get(keys.PROGRESS_SPEED)
         self.dispenser.set_release_rate(rate)
         self.board.set(keys.RELEASE_RATE, rate)

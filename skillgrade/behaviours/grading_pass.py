@@ -2,7 +2,8 @@
 whole profile).
 
 :class:`StartPass` plans the pass over the desired profile's span, with the profile the tool's edge
-tracks (a skill's choice: the desired profile itself for grading);
+tracks (a skill's choice: the desired profile itself for grading). "Desired" here is the working
+target (``TARGET_PROFILE``): the task's desired profile unless a recovery retargeted a stretch;
 :class:`PassComplete` ends the control-cycle loop once p_control has reached the end.
 """
 
@@ -22,6 +23,14 @@ Status = py_trees.common.Status
 
 #: ``(desired, measured) -> target``: the profile a pass makes the tool's edge track (m).
 TargetRule = Callable[[Profile, Profile], Profile]
+
+#: ``desired -> (x_start, x_end)``: the stretch (m) a pass covers before its run-in and run-out.
+SpanRule = Callable[[Profile], tuple[float, float]]
+
+
+def whole_profile(desired: Profile) -> tuple[float, float]:
+    """Every iteration covers the whole profile (Sec. IV-B)."""
+    return float(desired.x_m[0]), float(desired.x_m[-1])
 
 
 def desired_target(desired: Profile, measured: Profile) -> Profile:
@@ -57,7 +66,8 @@ class StartPass(py_trees.behaviour.Behaviour):
     """Writes a new ``PASS_PLAN`` over the desired profile. SUCCESS.
 
     ``target(desired, measured)`` gives the profile the tool's edge tracks in this pass; the pass
-    starts ``run_in_m`` (m) before the profile's start and ends ``run_out_m`` (m) past its end
+    starts ``run_in_m`` (m) before the start of ``span(desired)`` (the whole profile by default)
+    and ends ``run_out_m`` (m) past its end
     (the target held level there), within ``[x_min_m, x_max_m]`` (m, where the plate stays clear
     of the box walls); the plate holds the yaw ``yaw_rad`` (rad, ``ToolPose.psi_rad``) through it.
     """
@@ -71,6 +81,7 @@ class StartPass(py_trees.behaviour.Behaviour):
         x_min_m: float = -float("inf"),
         x_max_m: float = float("inf"),
         yaw_rad: float = 0.0,
+        span: SpanRule = whole_profile,
         name: str = "start pass",
     ) -> None:
         super().__init__(name)
@@ -81,16 +92,18 @@ class StartPass(py_trees.behaviour.Behaviour):
         self.x_min_m = x_min_m
         self.x_max_m = x_max_m
         self.yaw_rad = yaw_rad
+        self.span = span
         self.board = BoardAccess(
-            name, read=(wm.DESIRED_PROFILE, wm.MEASURED_PROFILE, wm.TASK_STATE), write=(keys.PASS_PLAN,)
+            name, read=(wm.TARGET_PROFILE, wm.MEASURED_PROFILE, wm.TASK_STATE), write=(keys.PASS_PLAN,)
         )
 
     def update(self) -> Status:
-        desired = self.board.get(wm.DESIRED_PROFILE)
+        desired = self.board.get(wm.TARGET_PROFILE)
         iteration = self.board.get_or(wm.TASK_STATE, TaskState()).iteration + 1
         target = self.target(desired, self.board.get(wm.MEASURED_PROFILE))
-        x_start = max(float(desired.x_m[0]) - self.run_in_m, self.x_min_m)
-        x_end = min(float(desired.x_m[-1]) + self.run_out_m, self.x_max_m)
+        first, last = self.span(desired)
+        x_start = max(first - self.run_in_m, self.x_min_m)
+        x_end = min(last + self.run_out_m, self.x_max_m)
         plan = keys.PassPlan(iteration, x_start, x_end, self.line_y_m, target, self.yaw_rad)
         self.board.set(keys.PASS_PLAN, plan)
         return Status.SUCCESS

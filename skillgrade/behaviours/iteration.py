@@ -13,8 +13,9 @@ from __future__ import annotations
 import py_trees
 from pydantic import BaseModel
 
+from skillgrade.behaviours.recovery import SNAPSHOT_KEYS, world_snapshot
 from skillgrade.clock import Clock
-from skillgrade.skills.base import Objectives, SkillDescription, WorldSnapshot
+from skillgrade.skills.base import Objectives, SkillDescription
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess, SkillSelection, TaskState
 from skillgrade.world_model.events import ForceLog
@@ -55,9 +56,7 @@ class SkillGuard(py_trees.behaviour.Behaviour):
         self.clock = clock
         self.force_limit_n = force_limit_n
         self.objectives = objectives
-        self.board = BoardAccess(
-            self.name, read=(wm.DESIRED_PROFILE, wm.MEASURED_PROFILE, wm.TASK_STATE), write=(wm.SELECTION,)
-        )
+        self.board = BoardAccess(self.name, read=SNAPSHOT_KEYS, write=(wm.SELECTION,))
 
     def update(self) -> Status:
         name = self.description.name
@@ -65,9 +64,7 @@ class SkillGuard(py_trees.behaviour.Behaviour):
         if name in state.exhausted:
             self.feedback_message = f"{name}: its last iteration made no progress"
             return Status.FAILURE
-        world = WorldSnapshot(
-            self.board.get(wm.DESIRED_PROFILE), self.board.get(wm.MEASURED_PROFILE), self.params, self.objectives
-        )
+        world = world_snapshot(self.board, self.params, self.objectives)
         unmet = self.description.unmet_preconditions(world)
         if unmet:
             self.feedback_message = f"{name}: " + "; ".join(unmet)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import py_trees
 
+from skillgrade.planning.plan import FeasibilityPlan
 from skillgrade.robot.ik import DlsIk
 from skillgrade.robot.models import ArmModel
 from skillgrade.robot.reachability import check_reachable, poses_along_x
@@ -27,18 +28,24 @@ SPACING_M = 0.01
 
 
 class LoadWorldModel(py_trees.behaviour.Behaviour):
-    """Writes ``DESIRED_PROFILE`` and a fresh ``TASK_STATE``, ``HISTORY``, ``EVENTS`` and
-    ``FORCE_LOG``. SUCCESS."""
+    """Writes ``DESIRED_PROFILE``, the working target ``TARGET_PROFILE`` (the desired profile until
+    a recovery retargets a stretch), the feasibility ``PLAN`` if given, and a fresh
+    ``TASK_STATE``, ``HISTORY``, ``EVENTS`` and ``FORCE_LOG``. SUCCESS."""
 
-    def __init__(self, desired: Profile, name: str = "load world model") -> None:
+    def __init__(self, desired: Profile, plan: FeasibilityPlan | None = None, name: str = "load world model") -> None:
         super().__init__(name)
         self.desired = desired
+        self.plan = plan
         self.board = BoardAccess(
-            name, write=(wm.DESIRED_PROFILE, wm.TASK_STATE, wm.HISTORY, wm.EVENTS, wm.FORCE_LOG)
+            name,
+            write=(wm.DESIRED_PROFILE, wm.TARGET_PROFILE, wm.PLAN, wm.TASK_STATE, wm.HISTORY, wm.EVENTS, wm.FORCE_LOG),
         )
 
     def update(self) -> Status:
         self.board.set(wm.DESIRED_PROFILE, self.desired)
+        self.board.set(wm.TARGET_PROFILE, self.desired)
+        if self.plan is not None:
+            self.board.set(wm.PLAN, self.plan)
         self.board.set(wm.TASK_STATE, TaskState())
         self.board.set(wm.HISTORY, [])
         self.board.set(wm.EVENTS, [])

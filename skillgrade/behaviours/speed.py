@@ -64,7 +64,7 @@ class SpeedRule(py_trees.behaviour.Behaviour):
         self.params = params
         self.board = BoardAccess(
             name,
-            read=(keys.TOOL_STATE, wm.MEASURED_LINE, wm.DESIRED_PROFILE, keys.PASS_PLAN),
+            read=(keys.TOOL_STATE, wm.MEASURED_LINE, wm.TARGET_PROFILE, keys.PASS_PLAN),
             write=(keys.PROGRESS_SPEED,),
         )
         self._plan: keys.PassPlan | None = None
@@ -77,13 +77,13 @@ class SpeedRule(py_trees.behaviour.Behaviour):
         x = self.board.get(keys.TOOL_STATE).pose.x_m
         z_mes = measured_height_at(self.board.get(wm.MEASURED_LINE), x)
         if z_mes is not None:
-            speed = scheduled_speed(z_mes - height_at(self.board.get(wm.DESIRED_PROFILE), x), self.params)
+            speed = scheduled_speed(z_mes - height_at(self.board.get(wm.TARGET_PROFILE), x), self.params)
         elif self._speed is not None:
             speed = self._speed  # no data here: the last decision holds
         else:
             speed = scheduled_speed(-math.inf, self.params)  # nothing known yet: the slowest band
         self._speed = speed
         if self.params.max_climb_rate is not None:
-            speed = climb_limited_speed(speed, self.board.get(wm.DESIRED_PROFILE), x, self.params)
+            speed = climb_limited_speed(speed, self.board.get(wm.TARGET_PROFILE), x, self.params)
         self.board.set(keys.PROGRESS_SPEED, float(speed))
         return py_trees.common.Status.SUCCESS

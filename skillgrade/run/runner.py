@@ -29,7 +29,7 @@ from skillgrade.run.summary import SummaryBuilder
 from skillgrade.run.telemetry import TelemetryRecorder, motion_phase
 from skillgrade.skills.registry import SkillRegistry, default_registry
 from skillgrade.task.schema import TaskBase
-from skillgrade.tree import Backend, build_tree, levelled_band_m
+from skillgrade.tree import Backend, build_tree, levelled_band_m, recovery_line
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess, TaskState
 
@@ -87,17 +87,19 @@ class Runner:
         self.echo = echo
         self.truth = truth
         wm.reset()
-        self.root = build_tree(task, backend, registry)
-        self._band_m = levelled_band_m(task, registry or default_registry())
+        self.plan = plan_task(task)
+        self.root = build_tree(task, backend, registry, self.plan)
+        self._registry = registry or default_registry()
+        self._band_m = levelled_band_m(task, self._registry)
         self.recorder = TelemetryRecorder()
         self.board = BoardAccess(
             "runner",
-            read=(wm.TASK_STATE, wm.HISTORY, wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.EVENTS, wm.MEASURED_HEIGHT_MAP),
+            read=(wm.TASK_STATE, wm.HISTORY, wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.TARGET_PROFILE, wm.EVENTS, wm.MEASURED_HEIGHT_MAP),
         )
-        self.plan = plan_task(task)
         write_plan(self.folder.root, self.plan)
         self.summary = SummaryBuilder(task, self.board, self.plan)
         self._written = -1  # highest iteration whose files are written (0 = initial observation)
+        self._announced = 0  # recoveries already announced on the terminal
 
     def run(self) -> RunResult:
         """Tick the tree to its end; returns the final summary (also in ``summary.json``)."""
@@ -107,6 +109,7 @@ class Runner:
         warning = objective_warning(self.task, self.plan)
         if warning:
             self.echo(f"warning: {warning}")
+        self.echo(recovery_line(self.task, self._registry))
         # The tree, models and world are built and live for the whole run: moving them out of the
         # garbage collector's generations keeps its pauses out of the control cycles.
         gc.collect()
@@ -153,6 +156,7 @@ class Runner:
                 self.recorder.record(phase, true_force)
             self._write_new_iterations()
             state = self.board.get_or(wm.TASK_STATE, TaskState())
+            self._announce_recoveries(state)
             if self.backend.clock.now_s() > MAX_ITERATION_TIME_S * (state.iteration + 1):
                 raise RuntimeError(f"iteration {state.iteration + 1} exceeded {MAX_ITERATION_TIME_S:.0f} s")
         if root.status == Status.FAILURE:
@@ -180,6 +184,12 @@ class Runner:
                 self.echo(self.summary.iteration_line(history[iteration - 1]))
             self._written = iteration
             self.folder.write_summary(self.summary.partial())
+
+    def _announce_recoveries(self, state: TaskState) -> None:
+        """A terminal line for every recovery started since the last call: never silently."""
+        for record in state.recoveries[self._announced:]:
+            self.echo(self.summary.recovery_line(record))
+        self._announced = len(state.recoveries)
 
     def _write_height_map(self, iteration: int) -> None:
         if self.board.exists(wm.MEASURED_HEIGHT_MAP):

@@ -1,10 +1,12 @@
 """``summary.json`` and the terminal lines of a run (paper Tables II-IV: the numbers per run).
 
 The summary holds the task's name and seed, the feasibility plan's floors, stretches and budget
-(``plan``, :mod:`skillgrade.planning`; ``final.pe_above_floor_mm`` is the final PE less the floor), one record per iteration, the final figures (PE, Ra,
-iterations, robot execution time, force-limit violations, peak force, deepest undercut), the
-detected events beside the simulator's ground truth, the stop reason, and simulated time, wall
-time and their ratio.
+(``plan``, :mod:`skillgrade.planning`; ``final.pe_above_floor_mm`` is the final PE less the
+floor), one record per iteration, the final figures (PE against the desired profile and
+``pe_working_mm`` against the working target, Ra, iterations, robot execution time, force-limit
+violations, peak force, deepest undercut), every recovery started (``recoveries``, issue 16) and the
+working target where it departs from the desired profile, the detected events beside the
+simulator's ground truth, the stop reason, and simulated time, wall time and their ratio.
 """
 
 from __future__ import annotations
@@ -15,11 +17,12 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 
 from skillgrade.planning.plan import FeasibilityPlan
 from skillgrade.task.schema import TaskBase
 from skillgrade.world_model import blackboard as wm
-from skillgrade.world_model.blackboard import BoardAccess, IterationRecord
+from skillgrade.world_model.blackboard import BoardAccess, IterationRecord, RecoveryRecord, TaskState
 from skillgrade.world_model.metrics import profile_error, roughness, undercut
 from skillgrade.world_model.profile import Profile
 
@@ -67,7 +70,18 @@ class SummaryBuilder:
             "final": self._final(records),
             "detected_events": events,
             "plan": None if self.plan is None else self.plan.summary_dict(),
+            "recoveries": [r.to_dict() for r in self.board.get_or(wm.TASK_STATE, TaskState()).recoveries],
+            "working_target_m": self._working_target(),
         }
+
+    def _working_target(self) -> list[float] | None:
+        """The working target's heights (m) on the desired profile's samples, if a recovery
+        changed it; None while it is the desired profile."""
+        desired = self.board.get_or(wm.DESIRED_PROFILE, None)
+        target = self.board.get_or(wm.TARGET_PROFILE, desired)
+        if target is None or target is desired or np.array_equal(target.z_m, desired.z_m):
+            return None
+        return target.z_m.tolist()
 
     def _initial_pe_mm(self) -> float | None:
         initial = self.profiles.get(0)
@@ -84,8 +98,10 @@ class SummaryBuilder:
         metrics = self.task.metrics
         cut = undercut(last, desired, metrics.undercut_tolerance)
         pe_mm = profile_error(last, desired) * 1e3
+        target = self.board.get_or(wm.TARGET_PROFILE, desired)
         return {
             "pe_mm": pe_mm,
+            "pe_working_mm": profile_error(last, target) * 1e3,
             "pe_above_floor_mm": None if self.plan is None else pe_mm - self.plan.pe_floor_mm,
             "ra_mm": roughness(last, metrics.ra_window) * 1e3,
             "iterations": len(records),
@@ -114,6 +130,10 @@ class SummaryBuilder:
             + (f"  why: {record.reason}" if len(self.task.skills) > 1 else "")
         )
 
+    def recovery_line(self, record: RecoveryRecord) -> str:
+        a, b = record.x_range_m
+        return f"recovery {record.skill} for iteration {record.iteration} on {a:.3f}-{b:.3f} m: {record.reason}"
+
     def final_line(self, summary: dict[str, Any], folder: Path) -> str:
         final = summary["final"]
         head = f"stop: {summary['stop_reason']}"
@@ -133,8 +153,9 @@ class SummaryBuilder:
 
 def _record_dict(record: IterationRecord) -> dict[str, Any]:
     data = asdict(record)
-    for key in ("pe_m", "ra_m", "max_undercut_m"):
-        data[key[:-2] + "_mm"] = data.pop(key) * 1e3
+    for key in ("pe_m", "ra_m", "max_undercut_m", "pe_working_m"):
+        value = data.pop(key)
+        data[key[:-2] + "_mm"] = None if value is None else value * 1e3
     return data
 
 

@@ -26,7 +26,12 @@ Its :class:`SkillDescription` says, without importing any behaviour code:
   dispenser (:mod:`skillgrade.robot.dispenser`);
 - ``progress_metric``: what an iteration of it must improve to count as progress, ``pe`` (by the
   task's dPE_min, paper Sec. IV-B) or ``ra`` (by its minimum Ra progress); a skill whose iteration
-  made no progress is not selected again.
+  made no progress is not selected again;
+- ``recovery``: set for a *recovery* skill (issue 16; the paper's future work, Sec. VI-VII: detect
+  an emergent effect, trigger a recovering action, adapt the objectives to the material's
+  limits). Its :class:`RecoveryRole` finds the stretches where it is called for, from the
+  monitors' events and the feasibility plan in the :class:`WorldSnapshot`; a task lists its
+  recoveries under ``recovery``, not ``skills``.
 """
 
 from __future__ import annotations
@@ -34,11 +39,16 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict
 
 from skillgrade.world_model.profile import Profile
+
+if TYPE_CHECKING:
+    from skillgrade.planning.plan import FeasibilityPlan
+    from skillgrade.world_model.blackboard import IterationRecord, RecoveryRecord
+    from skillgrade.world_model.events import EmergenceEvent
 
 
 class StrictModel(BaseModel):
@@ -64,13 +74,71 @@ class Objectives:
 
 @dataclass(frozen=True)
 class WorldSnapshot:
-    """What a pre-condition may look at: the world model's profiles (m), the skill's parameters
-    and the task's objectives."""
+    """What a pre-condition may look at.
+
+    Attributes:
+        desired: the working target the skills grade to (m): the task's desired profile unless a
+            recovery retargeted a stretch.
+        measured: the profile at the last observation (m).
+        params: the skill's parameters.
+        objectives: the task's objectives.
+        task_desired: the task's own desired profile (m); None means ``desired``.
+        plan: the task's feasibility plan, if the tree has one.
+        events: every emergence event the monitors reported, in order.
+        history: the record of every completed iteration, in order.
+        recoveries: every recovery started so far, in order.
+        iteration: iterations completed so far.
+    """
 
     desired: Profile
     measured: Profile
     params: BaseModel
     objectives: Objectives = Objectives()
+    task_desired: Profile | None = None
+    plan: FeasibilityPlan | None = None
+    events: tuple[EmergenceEvent, ...] = ()
+    history: tuple[IterationRecord, ...] = ()
+    recoveries: tuple[RecoveryRecord, ...] = ()
+    iteration: int = 0
+
+
+@dataclass(frozen=True)
+class Stretch:
+    """Where along the grading line a recovery is called for, and why.
+
+    Attributes:
+        x_range_m: the stretch (m), low end first.
+        reason: the evidence, in words (which events, which part of the plan).
+    """
+
+    x_range_m: tuple[float, float]
+    reason: str
+
+
+@dataclass(frozen=True)
+class RecoveryRole:
+    """What makes a skill a recovery (issue 16).
+
+    Attributes:
+        find: the stretches where it is called for in a world snapshot, most urgent first; a
+            recovery's trigger, beside its ordinary pre-conditions.
+        moves_robot: False for a recovery that only changes the working target (``retarget``):
+            the tree applies it before selecting the iteration's skill, which then works to the
+            new target, so it costs no iteration of its own. True for one that is a pass of its
+            own, selected in place of the task's skills.
+        attempts: how often it may be started on one stretch (a stretch overlapping one it was
+            started on counts as the same).
+        priority: where it stands in the default order of a task's recoveries (lowest first).
+        needs_pass_rules: its action is a pass with the rules of the task's first skill that has
+            insertion, angle and speed rules (``SkillContext.pass_params``); a task without such a
+            skill is not offered it.
+    """
+
+    find: Callable[[WorldSnapshot], list[Stretch]]
+    moves_robot: bool = True
+    attempts: int = 1
+    priority: int = 100
+    needs_pass_rules: bool = True
 
 
 @dataclass(frozen=True)
@@ -104,6 +172,7 @@ class SkillDescription:
     adds_only: bool = False
     needs_dispenser: bool = False
     progress_metric: Literal["pe", "ra"] = "pe"
+    recovery: RecoveryRole | None = None
 
     def __post_init__(self) -> None:
         if not self.name.isidentifier():

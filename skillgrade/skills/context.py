@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from pydantic import BaseModel
+
 from skillgrade.clock import Clock
 from skillgrade.robot.dispenser import MaterialDispenser
 from skillgrade.robot.ik import DlsIk
@@ -33,6 +35,9 @@ class SkillContext:
         box_length_m: inner length of the box along the grading line (m).
         dispenser: the tool's material dispenser, None if it has none (additive skills need it;
             the task loader refuses them without one).
+        pass_params: the parameters of the task's first skill with pass rules (insertion, angle
+            and speed: grading's block), which a recovery's own pass reuses so that it cuts with
+            the task's force limit and angles; None if no task skill has them.
     """
 
     robot: RobotInterface
@@ -47,3 +52,4 @@ class SkillContext:
     safe_height_m: float
     box_length_m: float
     dispenser: MaterialDispenser | None = None
+    pass_params: BaseModel | None = None

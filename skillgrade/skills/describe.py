@@ -12,6 +12,11 @@ def describe_skill(description: SkillDescription) -> str:
     lines = [f"{description.name}: {description.summary}"]
     for condition in description.preconditions:
         lines.append(f"  pre-condition {condition.name}: {condition.doc}")
+    role = description.recovery
+    if role is not None:
+        trigger = (role.find.__doc__ or role.find.__name__).strip().splitlines()[0]
+        action = "a pass of its own" if role.moves_robot else "changes the working target, no motion"
+        lines.append(f"  trigger: {trigger} ({action}; at most {role.attempts} per stretch)")
     lines.extend(_parameter_lines(description.params, indent="  "))
     return "\n".join(lines)
 

@@ -230,6 +230,21 @@ class OutputSpec(StrictModel):
     plots: bool = True
 
 
+class RecoverySpec(StrictModel):
+    """Whether the tree acts on what its monitors and the feasibility plan say (issue 16), and with
+    which recovery skills (:class:`~skillgrade.skills.base.RecoveryRole`).
+
+    On by default: a new task recovers. The paper's tasks turn it off, since they reproduce the
+    paper, whose loop only repeats its skill (Sec. IV-B)."""
+
+    enabled: bool = Field(True, description="offer the recovery skills before stopping for no progress")
+    skills: list[Any] = Field(default_factory=list, description="the recovery skills, most urgent first")
+
+    def entries(self) -> list[SkillEntry]:
+        """The recovery skills the tree offers: none when recovery is off."""
+        return list(self.skills) if self.enabled else []
+
+
 class SkillEntry(StrictModel):
     """One entry of ``skills``: a single key, the skill's name, holding its parameter block."""
 
@@ -260,6 +275,7 @@ class TaskBase(StrictModel):
     camera: CameraSpec = CameraSpec()
     termination: TerminationSpec = TerminationSpec()
     monitors: MonitorsSpec = MonitorsSpec()
+    recovery: RecoverySpec = RecoverySpec()
     metrics: MetricsSpec = MetricsSpec()
     output: OutputSpec = OutputSpec()
 
@@ -343,8 +359,8 @@ def _skill_name(value: Any) -> str | None:
     return None
 
 
-def task_model(registry: SkillRegistry) -> type[TaskBase]:
-    """The Task model whose ``skills`` accept exactly the skills in ``registry``."""
+def _entry_union(descriptions: list, error: str) -> Any:
+    """The discriminated union of one-key entries, one per skill in ``descriptions``."""
     entries = [
         Annotated[
             create_model(
@@ -355,26 +371,43 @@ def task_model(registry: SkillRegistry) -> type[TaskBase]:
             ),
             Tag(d.name),
         ]
-        for d in registry
+        for d in descriptions
     ]
-    if not entries:
-        raise ValueError("the skill registry is empty: is skillgrade installed?")
     union = Union[tuple(entries)]  # noqa: UP007 - built at run time from the registry
-    entry_type = Annotated[
-        union,
-        Discriminator(
-            _skill_name,
-            custom_error_type="unknown_skill",
-            custom_error_message="expected one registered skill name as the only key",
-        ),
-    ]
+    return Annotated[union, Discriminator(_skill_name, custom_error_type="unknown_skill", custom_error_message=error)]
+
+
+def task_model(registry: SkillRegistry) -> type[TaskBase]:
+    """The Task model whose ``skills`` accept exactly the working skills in ``registry`` and whose
+    ``recovery.skills`` its recovery skills (every registered recovery, with its defaults, when a
+    task names none)."""
+    working = [d for d in registry if d.recovery is None]
+    recoveries = sorted((d for d in registry if d.recovery is not None), key=lambda d: (d.recovery.priority, d.name))
+    if not working:
+        raise ValueError("the skill registry is empty: is skillgrade installed?")
+    entry_type = _entry_union(working, "expected one registered skill name as the only key")
+    fields: dict[str, Any] = {
+        "skills": (list[entry_type], Field(min_length=1, description="skills the tree may run")),
+    }
+    if recoveries:
+        recovery_entry = _entry_union(recoveries, "expected one registered recovery skill name as the only key")
+        recovery_model = create_model(
+            "Recovery",
+            __base__=RecoverySpec,
+            __doc__=RecoverySpec.__doc__,
+            skills=(list[recovery_entry], Field(
+                default_factory=lambda: [{d.name: {}} for d in recoveries], validate_default=True,
+                description="the recovery skills the tree may offer, most urgent first (default: every "
+                            "registered one, with its defaults)",
+            )),
+        )
+        fields["recovery"] = (recovery_model, Field(default_factory=recovery_model))
     return create_model(
         "Task",
         __base__=TaskBase,
         __doc__="A grading task: world, robot, skills and stopping rules.",
-        skills=(list[entry_type], Field(min_length=1, description="skills the tree may run")),
+        **fields,
     )
-
 
 
 def json_schema(registry: SkillRegistry) -> dict[str, Any]:

@@ -17,6 +17,7 @@ from typing import Any, Generic, TypeVar
 
 import py_trees
 
+from skillgrade.planning.plan import FeasibilityPlan
 from skillgrade.world_model.events import ForceLog
 from skillgrade.world_model.heightmap import HeightMap
 from skillgrade.world_model.profile import Profile
@@ -54,6 +55,8 @@ class IterationRecord:
         max_force_n: largest estimated force magnitude during the iteration (N).
         max_undercut_m: deepest point below the desired profile (m).
         force_limit_n: the limit the violations are counted against (N), if the skill has one.
+        pe_working_m: profile error after the iteration against the working target (m): equal to
+            ``pe_m`` unless a recovery retargeted a stretch.
         contact_samples: force samples in contact during the iteration.
         violating_samples: of those, the samples above the force limit.
         violating_angle_falling: violating samples taken while the plate angle was falling.
@@ -71,11 +74,34 @@ class IterationRecord:
     max_force_n: float
     max_undercut_m: float
     force_limit_n: float | None = None
+    pe_working_m: float | None = None
     contact_samples: int = 0
     violating_samples: int = 0
     violating_angle_falling: int = 0
     contact_angle_falling: int = 0
     events: list[dict[str, Any]] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class RecoveryRecord:
+    """One recovery the tree started (issue 16): which, in which iteration, where and why.
+
+    Attributes:
+        skill: the recovery skill's name.
+        iteration: the iteration it was started in (1-based; a recovery that only changes the
+            working target starts in the iteration whose skill then works to it).
+        x_range_m: the stretch it acts on (m).
+        reason: what triggered it, in words (the monitors' events or the plan).
+    """
+
+    skill: str
+    iteration: int
+    x_range_m: tuple[float, float]
+    reason: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"skill": self.skill, "iteration": self.iteration, "x_range_m": list(self.x_range_m),
+                "reason": self.reason}
 
 
 @dataclass
@@ -90,7 +116,12 @@ class TaskState:
         message: why the loop stopped, in words.
         pe_history_m: PE after each observation, the initial one first (m).
         ra_history_m: Ra after each observation, the initial one first (m).
-        exhausted: skills whose last iteration made no progress; they are not selected again.
+        exhausted: skills whose last iteration made no progress; they are not selected again
+            (until a recovery changes the situation).
+        recoveries: every recovery started, in order (:class:`RecoveryRecord`).
+
+    The PE history is against the working target (:data:`TARGET_PROFILE`), which drives progress
+    and the objective; it equals the desired profile's unless a recovery retargeted a stretch.
     """
 
     iteration: int = 0
@@ -100,6 +131,12 @@ class TaskState:
     pe_history_m: list[float] = field(default_factory=list)
     ra_history_m: list[float] = field(default_factory=list)
     exhausted: list[str] = field(default_factory=list)
+    recoveries: list[RecoveryRecord] = field(default_factory=list)
+
+    def tried(self, skill: str, x_range_m: tuple[float, float]) -> int:
+        """How often ``skill`` has been started on a stretch overlapping ``x_range_m`` (m)."""
+        a, b = x_range_m
+        return sum(1 for r in self.recoveries if r.skill == skill and r.x_range_m[0] <= b and a <= r.x_range_m[1])
 
     def stop(self, reason: str, message: str) -> None:
         self.done, self.stop_reason, self.message = True, reason, message
@@ -125,6 +162,18 @@ class SkillSelection:
 
 DESIRED_PROFILE: Key[Profile] = Key(
     "/world_model/desired_profile", Profile, "the profile to obtain along the grading line (m)"
+)
+TARGET_PROFILE: Key[Profile] = Key(
+    "/world_model/target_profile",
+    Profile,
+    "the working target the skills grade to (m): the desired profile, except on the stretches a "
+    "recovery retargeted to what the material holds (issue 16); PE is reported against both",
+)
+PLAN: Key[FeasibilityPlan] = Key(
+    "/world_model/plan", FeasibilityPlan, "the task's feasibility plan (skillgrade.planning), made before any motion"
+)
+RECOVERY: Key[tuple] = Key(
+    "/task/recovery", tuple, "the stretches the current recovery acts on: a RecoveryRecord each"
 )
 MEASURED_HEIGHT_MAP: Key[HeightMap] = Key(
     "/world_model/measured_height_map", HeightMap, "the surface seen at the last observation (m)"
@@ -156,6 +205,9 @@ SELECTION: Key[SkillSelection] = Key("/task/selection", SkillSelection, "the ski
 
 ALL_KEYS: tuple[Key, ...] = (
     DESIRED_PROFILE,
+    TARGET_PROFILE,
+    PLAN,
+    RECOVERY,
     MEASURED_HEIGHT_MAP,
     MEASURED_PROFILE,
     MEASURED_LINE,

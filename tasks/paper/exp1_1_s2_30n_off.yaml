@@ -18,3 +18,4 @@ skills:
       angle: {mode: adaptive, cutting_angle: 45 deg, max_angle: 60 deg}
       speed: {mode: adaptive}  # Table I
 termination: {pe_objective: 2 mm, min_progress: 0.5 mm, max_iterations: 10}
+recovery: {enabled: false}  # the paper reproduced: its loop only repeats the skill (Sec. IV-B)

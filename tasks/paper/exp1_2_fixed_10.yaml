@@ -17,3 +17,4 @@ skills:
       angle: {mode: fixed, fixed_angle: 10 deg}
       speed: {mode: adaptive}  # Table I
 termination: {pe_objective: 2 mm, min_progress: 0.5 mm, max_iterations: 10}
+recovery: {enabled: false}  # the paper reproduced: its loop only repeats the skill (Sec. IV-B)

@@ -18,7 +18,10 @@ X = np.linspace(0.1, 0.7, 241)
 
 
 def board_with(**values) -> BoardAccess:
-    """A writer client that has set the given keys (names of ``keys``/``wm`` constants, lower case)."""
+    """A writer client that has set the given keys (names of ``keys``/``wm`` constants, lower case).
+    A desired profile is also the working target unless one is given, as ``LoadWorldModel`` sets it."""
+    if "desired_profile" in values:
+        values.setdefault("target_profile", values["desired_profile"])
     table = {key.path.rsplit("/", 1)[1]: key for key in (*wm.ALL_KEYS, *keys.ALL_KEYS)}
     chosen = tuple(table[name] for name in values)
     board = BoardAccess("test fixture", write=chosen, read=chosen)

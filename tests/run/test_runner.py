@@ -45,8 +45,9 @@ def test_objective_run_writes_a_complete_folder(tmp_path):
     assert first["z_m"] - first["desired_m"] == pytest.approx(0.0055)
     assert (folder / "plots" / "profiles.png").exists()
     assert lines[0].startswith("scripted: plan: PE floor 0.00 mm")
-    assert lines[1].startswith("scripted: observed initial profile, PE 55.00 mm")
-    assert lines[2].startswith("iter  1  scripted   PE   5.50 mm")
+    assert lines[1] == "recovery: off"  # its registry has no recovery skill
+    assert lines[2].startswith("scripted: observed initial profile, PE 55.00 mm")
+    assert lines[3].startswith("iter  1  scripted   PE   5.50 mm")
     assert lines[-1].startswith("stop: objective (PE 0.55 mm < 2.00 mm) after 2 iteration(s)")
 
 

@@ -59,14 +59,14 @@ class PassAngleBounds:
         self.cap_rad = cap_rad
         self.anticipation_s = anticipation_s
         self.board = BoardAccess(
-            "angle bounds", read=(wm.DESIRED_PROFILE, wm.MEASURED_HEIGHT_MAP, keys.PASS_PLAN, keys.PROGRESS_SPEED)
+            "angle bounds", read=(wm.TARGET_PROFILE, wm.MEASURED_HEIGHT_MAP, keys.PASS_PLAN, keys.PROGRESS_SPEED)
         )
         self._plan: keys.PassPlan | None = None
         self._table: ThetaMaxTable | None = None
 
     def bounds(self, state: keys.ToolState) -> tuple[float, float]:
         plan = self.board.get(keys.PASS_PLAN)
-        desired = self.board.get(wm.DESIRED_PROFILE)
+        desired = self.board.get(wm.TARGET_PROFILE)
         if plan is not self._plan:
             self._plan = plan
             count = max(2, int(np.ceil((plan.x_end_m - plan.x_start_m) / THETA_MAX_SPACING_M)) + 1)

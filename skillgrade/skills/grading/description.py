@@ -25,6 +25,14 @@ def _excess_left(world: WorldSnapshot) -> str | None:
     return f"no material lies more than {EXCESS_TOLERANCE_M * 1e3:.0f} mm above the desired profile"
 
 
+#: Some material lies above the working target: there is still something to grade.
+EXCESS_LEFT = Precondition(
+    name="excess_left",
+    doc="some material lies above the desired profile (beyond the camera's accuracy)",
+    check=_excess_left,
+)
+
+
 def _tool_angles(params: GradingParams) -> tuple[float, ...]:
     angle = params.angle
     if angle.mode == "fixed":
@@ -41,12 +49,5 @@ GRADING = SkillDescription(
     tool_angles_rad=_tool_angles,
     tool_yaw_rad=pass_yaw_rad,
     removes_only=True,
-    preconditions=(
-        PE_ABOVE_OBJECTIVE,
-        Precondition(
-            name="excess_left",
-            doc="some material lies above the desired profile (beyond the camera's accuracy)",
-            check=_excess_left,
-        ),
-    ),
+    preconditions=(PE_ABOVE_OBJECTIVE, EXCESS_LEFT),
 )

@@ -30,7 +30,7 @@ import py_trees
 
 from skillgrade.behaviours import keys
 from skillgrade.behaviours.angle import AngleRule
-from skillgrade.behaviours.grading_pass import PassComplete, StartPass, TargetRule, desired_target
+from skillgrade.behaviours.grading_pass import PassComplete, SpanRule, StartPass, TargetRule, desired_target, whole_profile
 from skillgrade.behaviours.insertion import InsertionRule
 from skillgrade.behaviours.lookup import measured_height_at
 from skillgrade.behaviours.motion import TrackRules, move_to
@@ -63,12 +63,14 @@ def build_pass(
     target: TargetRule,
     name: str,
     *,
+    span: SpanRule = whole_profile,
     before_approach: Iterable[py_trees.behaviour.Behaviour] = (),
     in_cycle: Iterable[py_trees.behaviour.Behaviour] = (),
     before_retreat: Iterable[py_trees.behaviour.Behaviour] = (),
 ) -> py_trees.behaviour.Behaviour:
     """One pass over the profile with the three adaptation rules configured by ``params``, the
-    tool's edge tracking ``target(desired, measured)``: the building block of every plate skill.
+    tool's edge tracking ``target(desired, measured)`` over ``span(desired)`` (the whole profile
+    by default) plus the run-in and run-out: the building block of every plate skill.
 
     A skill that actuates its tool adds behaviours at three places: ``before_approach`` (ticked
     once, e.g. loading material), ``in_cycle`` (every control cycle, after the speed rule and
@@ -96,7 +98,7 @@ def build_pass(
         children=[
             StartPass(ctx.line_y_m, target, params.run_in, params.run_out,
                       x_min_m=WALL_CLEARANCE_M, x_max_m=ctx.box_length_m - ctx.tool.length_m - WALL_CLEARANCE_M,
-                      yaw_rad=params.signed_yaw_rad),
+                      yaw_rad=params.signed_yaw_rad, span=span),
             *before_approach,
             Sequence("approach", memory=True, children=[
                 _move(ctx, "over the start", goals.over_start),
