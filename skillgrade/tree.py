@@ -141,7 +141,7 @@ def build_tree(
         branches.append(Sequence(f"{entry.name} branch", memory=True, children=[
             guard, description.builder()(entry.params, ctx), FinishIteration(backend.clock),
         ]))
-    adapt, recoveries = _recovery_branches(task, registry, ctx)
+    adapt, recoveries, recovery_guards = _recovery_branches(task, registry, ctx)
     monitors = py_trees.composites.Parallel(
         "monitors",
         policy=py_trees.common.ParallelPolicy.SuccessOnAll(),
@@ -156,7 +156,8 @@ def build_tree(
             Sequence("execute", memory=True, children=[
                 BeginIteration(),
                 *adapt,
-                Selector("select skill", memory=True, children=[*recoveries, *branches, NoSkillApplies(guards)]),
+                Selector("select skill", memory=True,
+                         children=[*recoveries, *branches, NoSkillApplies(guards + recovery_guards)]),
             ]),
         ]),
     ])
@@ -165,10 +166,11 @@ def build_tree(
 
 def _recovery_branches(
     task: TaskBase, registry: SkillRegistry, ctx: SkillContext
-) -> tuple[list[py_trees.behaviour.Behaviour], list[py_trees.behaviour.Behaviour]]:
+) -> tuple[list[py_trees.behaviour.Behaviour], list[py_trees.behaviour.Behaviour], list[RecoveryGuard]]:
     """The ``adapt objectives`` node (empty without a recovery that only changes the working
-    target) and the recovery branches of the selection, in the task's order."""
-    adapt, branches = [], []
+    target), the recovery branches of the selection, in the task's order, and the guards of those
+    branches (whose reasons a stop for lack of progress gives)."""
+    adapt, branches, guards = [], [], []
     objectives = task.objectives()
     for entry in offered_recoveries(task, registry):
         description = registry.get(entry.name)
@@ -176,6 +178,7 @@ def _recovery_branches(
         guard = RecoveryGuard(description, entry.params, ctx.clock, limit, objectives)
         action = description.builder()(entry.params, ctx)
         if description.recovery.moves_robot:
+            guards.append(guard)
             branches.append(Sequence(f"{entry.name} branch", memory=True, children=[
                 guard, action, FinishIteration(ctx.clock)]))
         else:
@@ -185,7 +188,7 @@ def _recovery_branches(
             ]))
     if adapt:
         adapt = [Sequence("adapt objectives", memory=True, children=adapt)]
-    return adapt, branches
+    return adapt, branches, guards
 
 
 def offered_recoveries(task: TaskBase, registry: SkillRegistry) -> list:

@@ -137,3 +137,77 @@ def test_the_profile_is_read_over_the_band_every_skills_plate_levels():
     backend, _ = fake_backend(mixed)
     observe = next(n for n in build_tree(mixed, backend, registry).iterate() if n.name == "observe")
     assert observe.band_width_m == tree.levelled_band_m(mixed, registry)
+
+
+def _recovery_registry(moves_robot=True):
+    """The scripted skill and ``unstick``: a recovery, called for once the scripted skill's last
+    iteration gained less than 0.5 mm, whose pass (a scripted step) leaves a tenth of the excess."""
+    from skillgrade.skills.base import RecoveryRole, SkillDescription, Stretch
+    from skillgrade.skills.registry import SkillRegistry
+    from tests.fakes import SCRIPTED, ScriptedParams
+
+    def stuck(world):
+        last = world.history[-1] if world.history else None
+        gained = len(world.history) > 1 and world.history[-2].pe_m - last.pe_m >= 0.0005
+        if last is None or last.skill != "scripted" or gained:
+            return []
+        return [Stretch((0.2, 0.6), "the scripted skill is stuck")]
+
+    registry = SkillRegistry()
+    registry.register(SCRIPTED)
+    registry.register(SkillDescription(
+        "unstick", "test recovery", ScriptedParams, "tests.fakes:build_scripted",
+        recovery=RecoveryRole(find=stuck, moves_robot=moves_robot, needs_pass_rules=False)))
+    return registry
+
+
+def _run(task, registry, max_ticks=5000):
+    backend, world = fake_backend(task)
+    root = build_tree(task, backend, registry)
+    for _ in range(max_ticks):
+        if root.status in (Status.SUCCESS, Status.FAILURE):
+            break
+        root.tick_once()
+    board = BoardAccess("reader", read=(wm.TASK_STATE, wm.HISTORY))
+    return board.get(wm.TASK_STATE), board.get(wm.HISTORY)
+
+
+RECOVERY_TASK = """\
+name: scripted
+desired: {kind: flat, x_range: [0.2, 0.6], height: 0.1}
+initial: {kind: offset, pe: 5.5 cm}
+skills: [{scripted: {keep_share: 0.995}}]
+termination: {pe_objective: 2 mm, min_progress: 0.5 mm, max_iterations: 10}
+recovery: {enabled: ENABLED, skills: [{unstick: {keep_share: 0.1}}]}
+"""
+
+
+def test_the_tree_offers_a_recovery_before_it_stops_for_lack_of_progress():
+    registry = _recovery_registry()
+    state, history = _run(parse_task(RECOVERY_TASK.replace("ENABLED", "true"), registry=registry), registry)
+    # stuck -> unstick (its stretch now tried) -> the scripted skill again, exhausted again -> stop
+    assert [r.skill for r in history] == ["scripted", "unstick", "scripted"]
+    assert [(r.skill, r.iteration, r.x_range_m) for r in state.recoveries] == [("unstick", 2, (0.2, 0.6))]
+    assert history[1].reason.startswith("recovery: 0.200-0.600 m: the scripted skill is stuck")
+    assert state.stop_reason == "no_progress" and "unstick: not called for" in state.message
+    assert history[1].pe_m == pytest.approx(0.1 * history[0].pe_m, rel=1e-6)
+
+
+def test_with_recovery_off_the_tree_is_the_papers_loop():
+    registry = _recovery_registry()
+    task = parse_task(RECOVERY_TASK.replace("ENABLED", "false"), registry=registry)
+    state, history = _run(task, registry)
+    assert [r.skill for r in history] == ["scripted"] and state.recoveries == []
+    assert state.message == "the last iteration of every skill gained less than its minimum progress"
+    backend, _ = fake_backend(task)
+    names = [n.name for n in build_tree(task, backend, registry).iterate()]
+    assert not any(name.startswith("unstick") for name in names) and "adapt objectives" not in names
+
+
+def test_a_recovery_that_moves_nothing_costs_no_iteration():
+    registry = _recovery_registry(moves_robot=False)
+    state, history = _run(parse_task(RECOVERY_TASK.replace("ENABLED", "true"), registry=registry), registry)
+    # unstick's scripted step runs before the selection, in the same iteration as the scripted skill
+    assert [r.skill for r in history] == ["scripted", "scripted", "scripted"]
+    assert history[1].pe_m == pytest.approx(0.1 * 0.995 * history[0].pe_m, rel=1e-6)
+    assert [(r.skill, r.iteration) for r in state.recoveries] == [("unstick", 2)]

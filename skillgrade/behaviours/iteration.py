@@ -81,10 +81,10 @@ class SkillGuard(py_trees.behaviour.Behaviour):
 
 
 class NoSkillApplies(py_trees.behaviour.Behaviour):
-    """Stops the loop (``no_progress``) with every guard's reason: no skill can improve the
-    profile any more. SUCCESS, so the loop ends normally."""
+    """Stops the loop (``no_progress``) with every guard's reason, the skills' and the recoveries':
+    no skill can improve the profile any more. SUCCESS, so the loop ends normally."""
 
-    def __init__(self, guards: list[SkillGuard], name: str = "no skill applies") -> None:
+    def __init__(self, guards: list[py_trees.behaviour.Behaviour], name: str = "no skill applies") -> None:
         super().__init__(name)
         self.guards = guards
         self.board = BoardAccess(name, read=(wm.TASK_STATE,), write=(wm.TASK_STATE,))

@@ -26,6 +26,7 @@ class Job:
     seed: int
     out: Path
     plots: bool = False  # the run folder's own plots (``skillgrade report DIR`` draws them later)
+    recovery: bool | None = None  # recovery.enabled for this run; None: as the task file says
 
 
 def jobs_for(suite: Suite, task_dir: Path, out: Path, seeds: int, plots: bool = False) -> list[Job]:
@@ -43,12 +44,16 @@ def jobs_for(suite: Suite, task_dir: Path, out: Path, seeds: int, plots: bool = 
 
 
 def task_of(job: Job):
-    """The job's task: its file's, with the job's seed, and plots only if the job asks for them."""
+    """The job's task: its file's, with the job's seed, plots only if the job asks for them, and the
+    job's recovery switch if it has one."""
     from skillgrade.task import load_task
 
     task = load_task(job.task_path)
     output = task.output.model_copy(update={"plots": task.output.plots and job.plots})
-    return task.model_copy(update={"seed": job.seed, "output": output})
+    update: dict[str, Any] = {"seed": job.seed, "output": output}
+    if job.recovery is not None:
+        update["recovery"] = task.recovery.model_copy(update={"enabled": job.recovery})
+    return task.model_copy(update=update)
 
 
 def run_job(job: Job) -> dict[str, Any]:
@@ -61,7 +66,7 @@ def run_job(job: Job) -> dict[str, Any]:
     runner = Runner(task, job.task_path.read_text(encoding="utf-8"), simulation.backend(), job.out,
                     echo=lambda line: None, truth=simulation)
     summary = runner.run().summary
-    return {**summary, "task_file": job.task_path.stem, "run_dir": str(job.out)}
+    return {**summary, "task_file": job.task_path.stem, "run_dir": str(job.out), "recovery_arm": job.recovery}
 
 
 def run_all(jobs: list[Job], workers: int) -> list[dict[str, Any]]:

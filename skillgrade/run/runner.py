@@ -32,6 +32,7 @@ from skillgrade.task.schema import TaskBase
 from skillgrade.tree import Backend, build_tree, levelled_band_m, recovery_line
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess, TaskState
+from skillgrade.world_model.metrics import profile_error
 
 Status = py_trees.common.Status
 
@@ -177,8 +178,8 @@ class Runner:
             self.folder.write_profile(iteration, measured.x_m, measured.z_m, desired.z_m)
             self._write_height_map(iteration)
             self.summary.add_profile(iteration, measured)
-            if iteration == 0:
-                self.echo(self.summary.initial_line(state.pe_history_m[0]))
+            if iteration == 0:  # against the desired profile: a retarget may already have rescored the history
+                self.echo(self.summary.initial_line(profile_error(measured, desired)))
             else:
                 self.folder.write_telemetry(iteration, self.recorder.take())
                 self.echo(self.summary.iteration_line(history[iteration - 1]))

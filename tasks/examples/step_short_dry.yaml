@@ -1,8 +1,9 @@
 # yaml-language-server: $schema=../task.schema.json
 # A 3 cm step in dry sand S1 over 25 cm: the face cannot stand, and where it fails it spreads to
-# both sides of the desired line. The feasibility plan's floor (skillgrade plan) is the best a
-# surface at or above the desired profile can do, 7.14 mm; the run ends below it, at 5.12 mm,
-# because part of its face lies under the target (README, "Command line").
+# both sides of the desired line. The best a surface at or above the desired profile can do is
+# 7.14 mm, and a run without recovery ends below it, at 5.12 mm, because part of its face lies under
+# the target; the feasibility plan's floor (skillgrade plan), the PE of the stable profile nearest
+# the desired one, is 3.71 mm, a bound no run goes below (README, "Command line").
 name: step_short_dry
 seed: 4
 material: {preset: S1}

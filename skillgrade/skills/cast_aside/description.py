@@ -15,7 +15,8 @@ Trigger, on the whole profile (one stretch), most urgent first:
   declared box and initial surface);
 - *flow-back*: the collapse monitor saw material come back within the last plate length of the
   profile after the last pass: the heap at the pass end running back, which reaches no further
-  than its own toe (a collapse that starts further back has another cause).
+  than its own toe. A collapse that starts further back, or on a face the plan says the material
+  cannot hold (which explains it), has another cause.
 
 It may run twice on the profile (:attr:`RecoveryRole.attempts`): the second answers a flow-back
 that the first cast did not prevent.
@@ -67,8 +68,10 @@ def casting_called_for(world: WorldSnapshot) -> list[Stretch]:
         return [Stretch(span, f"the excess in the track, {excess * 1e6:.0f} cm^3, is more than the "
                               f"{budget.room_ahead_m3 * 1e6:.0f} cm^3 of room ahead of the profile's end (plan)")]
     length = float(world.plan.tool.get("length_m", 0.0)) if world.plan is not None else 0.0
+    faces = [(f.x_start_m, f.x_end_m) for f in world.plan.material_stretches] if world.plan is not None else []
     back = [e for e in world.events if e.kind == "collapse" and e.iteration == world.iteration
-            and e.x_range_m[0] >= span[1] - length]
+            and e.x_range_m[0] >= span[1] - length
+            and not any(a <= e.x_range_m[1] and e.x_range_m[0] <= b for a, b in faces)]
     if back:
         a, b = back[-1].x_range_m
         return [Stretch(span, f"material came back from the pile at the pass end: collapse at "

@@ -47,3 +47,12 @@ def test_it_yaws_the_plate_and_may_run_twice_on_the_profile():
     assert CAST_ASIDE.tool_yaw_rad(CastAsideParams()) == math.radians(45)
     assert CAST_ASIDE.tool_yaw_rad(CastAsideParams(cast_side="right")) == -math.radians(45)
     assert CAST_ASIDE.recovery.attempts == 2 and CAST_ASIDE.removes_only
+
+
+def test_a_collapse_on_a_face_the_material_cannot_hold_is_not_read_as_flow_back():
+    plan = plan_task(load_task(TASKS / "paper" / "exp2_p1_s1.yaml"))
+    last_face = plan.material_stretches[-1]  # 0.629-0.649 m, within the last plate length
+    on_face = EmergenceEvent("collapse", 3, (last_face.x_start_m, last_face.x_end_m), 1e-5, "m^3")
+    snapshot = WorldSnapshot(plan.desired, plan.desired.shifted(0.001), CastAsideParams(), plan=plan,
+                             events=(on_face,), iteration=3)
+    assert CAST_ASIDE.recovery.find(snapshot) == []
