@@ -2,7 +2,7 @@
 
 ``skillgrade experiments recovery --out DIR [--jobs N] [--seeds K]`` runs each Experiment-2 task
 (the paper's Table IV rows, ``tasks/paper/suite.json``) and each task of ``tasks/recovery/`` (its
-``suite.json`` lists them, with what each stands for) with ``recovery.enabled`` false (the
+``tasks.json`` lists them, with what each stands for) with ``recovery.enabled`` false (the
 *baseline*: the paper's loop, which repeats its skill) and true, on the same seeds. It writes:
 
 - ``recovery.json``: a row per task: ``task``, ``material``, ``pe_floor_mm`` (the plan's lower
@@ -41,7 +41,7 @@ TIME_RATIO = 1.5
 
 
 class RecoveryTask(BaseModel):
-    """One task of ``tasks/recovery/suite.json``."""
+    """One task of ``tasks/recovery/tasks.json``."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -59,7 +59,7 @@ class RecoverySuite(BaseModel):
     tasks: list[RecoveryTask]
 
 
-def load_recovery_suite(path: Path = Path("tasks/recovery/suite.json")) -> tuple[RecoverySuite, Path]:
+def load_recovery_suite(path: Path = Path("tasks/recovery/tasks.json")) -> tuple[RecoverySuite, Path]:
     if not path.is_file():
         raise FileNotFoundError(f"no recovery suite at {path}")
     return RecoverySuite.model_validate(json.loads(path.read_text(encoding="utf-8"))), path.parent
@@ -74,7 +74,7 @@ def task_paths(suite: RecoverySuite, folder: Path) -> list[Path]:
     return exp2 + [folder / f"{t.task}.yaml" for t in suite.tasks]
 
 
-def jobs(out: Path, seeds: int, run_plots: bool, path: Path = Path("tasks/recovery/suite.json")) -> list[Job]:
+def jobs(out: Path, seeds: int, run_plots: bool, path: Path = Path("tasks/recovery/tasks.json")) -> list[Job]:
     """Each task, each seed offset 0..seeds-1 (added to the task's seed), each arm."""
     from skillgrade.task import load_task
 
@@ -198,7 +198,7 @@ def markdown(table: list[dict[str, Any]], checks: list[dict[str, Any]]) -> str:
 
 
 def report(out: Path, summaries: list[dict[str, Any]], wall_s: float, workers: int, seeds: int,
-           path: Path = Path("tasks/recovery/suite.json")) -> Path:
+           path: Path = Path("tasks/recovery/tasks.json")) -> Path:
     """Write ``recovery.json``, ``targets.json``, ``profiles.png`` and ``report.md`` into ``out``."""
     from skillgrade.experiments.recovery_figure import plot_profiles
 

@@ -109,7 +109,7 @@ def _message(item: dict, loc: tuple, path: Path, data: Any, model: type[BaseMode
             _suggestion(str(ctx.get("tag")), expected)
     if kind == "unknown_skill":
         entry = _at(data, path)
-        names = allowed_keys(model, ("skills", 0))
+        names = allowed_keys(model, tuple(path[:-1]) + (0,))
         if isinstance(entry, dict) and len(entry) == 1:
             name = next(iter(entry))
             return f"unknown skill {name!r}" + _suggestion(str(name), names)

@@ -81,3 +81,12 @@ def test_the_report_writes_its_files(tmp_path):
     rows = json.loads((tmp_path / "out" / "recovery.json").read_text())
     assert rows[0]["task"] == "cut" and rows[0]["baseline"]["stop_reason"] == "no_progress"
     assert json.loads((tmp_path / "out" / "targets.json").read_text())
+
+
+def test_the_recovery_tasks_are_shipped_and_recover():
+    from skillgrade.task import load_task
+
+    suite, folder = recovery.load_recovery_suite(ROOT / "tasks" / "recovery" / "tasks.json")
+    paths = recovery.task_paths(suite, folder)
+    assert len(paths) == 10 + len(suite.tasks) >= 15 and all(p.is_file() for p in paths)
+    assert all(load_task(folder / f"{t.task}.yaml").recovery.entries() for t in suite.tasks)

@@ -186,3 +186,23 @@ def test_json_schema_documents_the_yaw_of_every_plate_skill():
         properties = defs[model]["properties"]
         assert "deg" in properties["yaw"]["anyOf"][1]["pattern"] and "60 deg" in properties["yaw"]["description"]
         assert properties["cast_side"]["enum"] == ["left", "right"]
+
+
+def test_a_new_task_recovers_with_every_builtin_recovery_in_order():
+    task = parse_task(BASE)
+    assert [e.name for e in task.recovery.entries()] == ["retarget", "clear_accumulation", "cast_aside"]
+    off = parse_task(BASE + "recovery: {enabled: false}\n")
+    assert off.recovery.entries() == [] and not off.recovery.enabled
+    chosen = parse_task(BASE + "recovery: {skills: [{cast_aside: {yaw: 30 deg, cast_side: right}}]}\n")
+    (entry,) = chosen.recovery.entries()
+    assert entry.params.signed_yaw_rad == pytest.approx(-math.radians(30))
+
+
+def test_an_unknown_recovery_or_a_recovery_among_the_skills_is_refused_with_its_line():
+    with pytest.raises(TaskFileError) as info:
+        parse_task(BASE + "recovery:\n  skills: [{retarged: {}}]\n")
+    (issue,) = info.value.issues
+    assert str(issue) == "<task>:6: recovery.skills[0]: unknown skill 'retarged'; did you mean 'retarget'?"
+    with pytest.raises(TaskFileError) as info:
+        parse_task(BASE.replace("{grading: {}}", "{cast_aside: {}}"))
+    assert "skills[0]: unknown skill 'cast_aside'; allowed: grading, plastering, smoothing" in str(info.value.issues[0])

@@ -32,3 +32,10 @@ def test_every_suite_row_names_a_shipped_task():
         suite, task_dir = load_suite(suite_file)
         assert all((task_dir / f"{name}.yaml").is_file() for name in suite.task_names())
         assert all(suite.rows(table) for table in TABLES)
+
+
+def test_the_papers_tasks_reproduce_the_paper_without_recovery_and_the_others_recover():
+    """The paper's loop only repeats its skill (Sec. IV-B): its tasks turn recovery off (issue 16)."""
+    for path in TASK_FILES:
+        recovers = bool(load_task(path).recovery.entries())
+        assert recovers != (path.parent.name == "paper"), path
