@@ -193,8 +193,17 @@ class CollapseMonitorSpec(StrictModel):
     """Collapse: material slid back into a stretch already graded (Sec. V-B, Fig. 8c)."""
 
     enabled: bool = True
-    min_volume: Volume = Field(2e-6, gt=0, description="smallest collapse volume reported (m^3)")
+    min_volume: Volume = Field(
+        5e-6, gt=0,
+        description="smallest collapse volume reported (m^3; 5 cm^3: 1 mm of inflow across the 15 cm "
+                    "track over a little more than 3 cm of it)",
+    )
     min_rise: Length = Field(0.003, gt=0, description="height gain that marks inflow (m)")
+    split_ratio: float = Field(
+        0.5, gt=0, le=1,
+        description="a stretch of inflow is split where it thins below this share of the smaller peak "
+                    "on either side (two failing faces, -)",
+    )
 
 
 class AccumulationShiftMonitorSpec(StrictModel):
@@ -203,9 +212,26 @@ class AccumulationShiftMonitorSpec(StrictModel):
     enabled: bool = True
     min_rise: Length = Field(
         0.002, gt=0,
-        description="the edge ran this much above the previous surface and left the surface this much "
-                    "higher (m); default: about the camera's accuracy",
+        description="the camera's accuracy (m): the edge counts as not cutting where it ran no more "
+                    "than this below the previous surface, and as riding above it where it ran this "
+                    "much above",
     )
+    max_inflow: Length = Field(
+        0.004, gt=0,
+        description="the surface after the pass stands at most this much above the edge's path (m); "
+                    "higher is inflow from outside the track (a collapse), not the pile",
+    )
+    min_pile: float = Field(
+        4e-4, gt=0,
+        description="least pile carried, as a cross-section along the track (m^2: volume per tool "
+                    "width; 4e-4: 4 mm over a 10 cm plate length)",
+    )
+    slump_depth: Length = Field(
+        0.006, gt=0,
+        description="a cut this deep (m) within a tool length behind lets the face ahead slump into "
+                    "the trench before the edge reaches it, so the edge rides above the ground there",
+    )
+    min_length: Length = Field(0.005, ge=0, description="shortest stretch reported (m)")
     force_rise: Force = Field(10.0, gt=0, description="force increase that corroborates it (N)")
 
 

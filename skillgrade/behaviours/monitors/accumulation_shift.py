@@ -1,17 +1,29 @@
 """Accumulation shift monitor (paper Sec. V-B, Fig. 8a-b).
 
-Grading a valley deeper pushes the accumulated pile onto the next hill: the plate, following the
-desired profile or lifted by the insertion rule, runs above the ground there instead of cutting
-it, and the pile it carries fills the space beneath its edge. The hill ends up higher and its peak
-further forward, which then looks like an undercut behind it (the paper's symptom).
+Grading a valley deeper pushes the accumulated pile onto the next hill: where the plate's edge
+does not cut the ground, the pile it carries flows into the space beneath its edge and stays
+there. The hill is then built of carried material, its peak further forward, which looks like an
+undercut behind it (the paper's symptom).
 
-The monitor finds that mechanism in what the robot observed: the stretches where the edge's path
-(the force log's p_control) ran at least ``min_rise`` above the previous observation of the surface
-and the new observation stands at least ``min_rise`` above the previous one (the pile stayed).
-Nothing the tool only cut qualifies (the surface there is lower than before), nor the last tool
-length of the pass, where the tool lifts out of its pile. Evidence: the volume left, a force rise
-(``force_rise`` above the pass median) while the plate pushed its pile in, and how far the nearest
-desired hill's measured peak now lies ahead of the desired one.
+The monitor finds that mechanism in what the robot observed (the previous and the new measured
+profile, the edge's path from the force log's p_control):
+
+- the edge did not cut: it ran no more than ``min_rise`` (the camera's accuracy) below the
+  previous observation of the surface;
+- the ground was below the edge, so there was room for the pile: somewhere in the stretch the
+  edge ran at least ``min_rise`` above the previous surface, or the pass had just cut a trench
+  deeper than ``slump_depth`` within a tool length behind it (the face ahead of a deep trench
+  slumps into it before the edge arrives, lowering the ground the edge then rides over);
+- the plate carried a pile: what its edge cut from the previous surface since the pass began,
+  less what it left on the ground since (the observed rise), is at least ``min_pile`` (m^2, a
+  cross-section along the track);
+- what stands there now is the pile, not inflow: the surface stands no more than ``max_inflow``
+  above the edge's path (more is material flowing in from outside the track: a collapse).
+
+Nothing in the last tool length of the pass is judged (where the tool lifts out of its pile).
+Evidence: the volume left, a force rise (``force_rise`` above the pass median) while the plate
+pushed its pile in, and how far the nearest desired hill's measured peak now lies ahead of the
+desired one.
 """
 
 from __future__ import annotations
@@ -21,7 +33,6 @@ import numpy as np
 from skillgrade.behaviours.monitors.base import Monitor
 from skillgrade.behaviours.monitors.tool_path import contiguous_runs, judged, tool_path_floor
 from skillgrade.task.schema import AccumulationShiftMonitorSpec
-from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.events import EmergenceEvent
 from skillgrade.world_model.profile import Profile
 from skillgrade.world_model.tool import ToolGeometry
@@ -65,31 +76,38 @@ class AccumulationShiftMonitor(Monitor):
         self.spec = spec
         self.tool = tool
 
-    def detect(self, iteration: int) -> list[EmergenceEvent]:
-        desired = self.board.get(wm.DESIRED_PROFILE)
-        measured = self.board.get(wm.MEASURED_PROFILE)
-        previous = self.board.get(wm.PREVIOUS_PROFILE).height_at(measured.x_m)
-        log = self.board.get(wm.FORCE_LOG).arrays()
+    def find(self, iteration, desired, measured, previous, log) -> list[EmergenceEvent]:
         x = measured.x_m
-        edge_above = tool_path_floor(log, x) - previous
-        left = measured.z_m - previous
-        mask = judged(log, x, self.tool) & (edge_above >= self.spec.min_rise) & (left >= self.spec.min_rise)
+        before = previous.height_at(x)
+        edge = tool_path_floor(log, x)
         spacing = float(np.median(np.diff(x)))
+        edge_above = edge - before
+        left = measured.z_m - before
+        pile = carried_pile_m2(np.where(np.isfinite(edge), -edge_above, 0.0), np.where(np.isfinite(edge), left, 0.0), spacing)
+        mask = (
+            judged(log, x, self.tool)
+            & (edge_above >= -self.spec.min_rise)
+            & (measured.z_m - edge <= self.spec.max_inflow)
+            & (pile >= self.spec.min_pile)
+        )
         peaks = desired.x_m[hill_peaks(desired)]
         events = []
         for start, stop in contiguous_runs(mask):
             a, b = float(x[start]), float(x[stop - 1])
+            if b - a < self.spec.min_length or not self._room_for_pile(x, edge_above, start, stop):
+                continue
             rise = _force_rise(log, a - self.tool.length_m, b)
             events.append(
                 EmergenceEvent(
                     kind="accumulation_shift",
                     iteration=iteration,
                     x_range_m=(a, b),
-                    magnitude=float(left[start:stop].max()),
+                    magnitude=float(max(left[start:stop].max(), 0.0)),
                     unit="m",
                     evidence={
-                        "volume_m3": float(left[start:stop].sum() * spacing * self.tool.width_m),
+                        "volume_m3": float(np.maximum(left[start:stop], 0.0).sum() * spacing * self.tool.width_m),
                         "edge_above_previous_m": float(edge_above[start:stop].max()),
+                        "pile_m2": float(pile[start:stop].max()),
                         "force_rise_n": rise,
                         "corroborated_by_force": rise is not None and rise >= self.spec.force_rise,
                         "peak_shift_m": _nearest_peak_shift(measured, peaks, (a, b), self.tool.length_m),
@@ -97,6 +115,28 @@ class AccumulationShiftMonitor(Monitor):
                 )
             )
         return events
+
+    def _room_for_pile(self, x_m: np.ndarray, edge_above_m: np.ndarray, start: int, stop: int) -> bool:
+        """Whether the ground lay below the edge in ``[start, stop)``: the edge rode at least
+        ``min_rise`` above the previous surface there, or cut deeper than ``slump_depth`` within a
+        tool length behind it (the face ahead slumped into that trench)."""
+        if edge_above_m[start:stop].max() >= self.spec.min_rise:
+            return True
+        behind = (x_m >= x_m[start] - self.tool.length_m) & (x_m < x_m[start]) & np.isfinite(edge_above_m)
+        return bool(behind.any() and (-edge_above_m[behind]).max() >= self.spec.slump_depth)
+
+
+def carried_pile_m2(cut_m: np.ndarray, left_m: np.ndarray, spacing_m: float) -> np.ndarray:
+    """The pile ahead of the plate at each sample (m^2 along the track, volume per tool width):
+    what the edge cut from the previous surface (``cut_m``, positive where it cut, m) since the
+    pass began, less what the pass left on the ground (``left_m``, positive where the surface
+    rose, m), never below zero (an empty plate carries nothing)."""
+    pile = np.empty(cut_m.size)
+    volume = 0.0
+    for i, (cut, left) in enumerate(zip(np.maximum(cut_m, 0.0), np.maximum(left_m, 0.0))):
+        volume = max(volume + (cut - left) * spacing_m, 0.0)
+        pile[i] = volume
+    return pile
 
 
 def _nearest_peak_shift(

@@ -8,11 +8,13 @@ tree (DESIGN §3: a failing child would fail the parallel it sits in).
 
 from __future__ import annotations
 
+import numpy as np
 import py_trees
 
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess, TaskState
 from skillgrade.world_model.events import EmergenceEvent
+from skillgrade.world_model.profile import Profile
 
 
 class Monitor(py_trees.behaviour.Behaviour):
@@ -40,4 +42,19 @@ class Monitor(py_trees.behaviour.Behaviour):
 
     def detect(self, iteration: int) -> list[EmergenceEvent]:
         """Events of ``iteration``, from the world model only."""
+        return self.find(
+            iteration,
+            self.board.get(wm.DESIRED_PROFILE),
+            self.board.get(wm.MEASURED_PROFILE),
+            self.board.get(wm.PREVIOUS_PROFILE),
+            self.board.get(wm.FORCE_LOG).arrays(),
+        )
+
+    def find(
+        self, iteration: int, desired: Profile, measured: Profile, previous: Profile, log: dict[str, np.ndarray]
+    ) -> list[EmergenceEvent]:
+        """Events of ``iteration`` from what the robot observed: the desired profile, the measured
+        profile after the pass and before it (m), and the pass's force log (``ForceLog.arrays``).
+        Free of the blackboard, so a saved run can be replayed
+        (:mod:`skillgrade.experiments.monitor_replay`)."""
         raise NotImplementedError
