@@ -5,6 +5,7 @@ import pytest
 
 from skillgrade.behaviours.monitors.accumulation_shift import (
     AccumulationShiftMonitor,
+    carried_pile_m2,
     hill_peaks,
     peak_offset,
 )
@@ -58,9 +59,42 @@ def test_the_pile_left_where_the_edge_ran_above_the_ground_is_a_shift_with_its_e
     assert event.evidence["corroborated_by_force"] is True
 
 
-def test_where_the_edge_ran_above_the_ground_but_nothing_stayed_there_is_no_shift():
-    measured = Profile(X, np.where(DIP, 0.0945, 0.100))
+def test_a_plate_that_cut_nothing_carries_no_pile_and_leaves_no_shift():
+    previous = Profile(X, np.where(DIP, 0.094, 0.0995))  # the edge at 10 cm never cuts
+    measured = Profile(X, np.where(DIP, 0.0995, 0.0995))
+    assert detect(measured, previous, pass_log(EDGE)) == []
+
+
+def test_the_pile_left_where_the_hill_slumped_below_the_edge_is_still_a_shift():
+    # Dry sand: the hill's own material slid away, so the surface ends lower than the edge and
+    # no higher than before; the plate still did not cut there and carried its pile over it.
+    measured = Profile(X, np.where(DIP, 0.093, 0.100))
+    (event,) = detect(measured, PREVIOUS, pass_log(EDGE))
+    assert event.x_range_m == pytest.approx((0.38, 0.44), abs=0.005)
+
+
+def test_a_deep_trench_just_behind_lets_the_face_ahead_slump_so_a_grazing_edge_leaves_a_shift():
+    # The edge cuts 10 mm into a valley at 0.30-0.36 m, then grazes the previous surface (1 mm
+    # below it): the face ahead slumped into the trench, the ground lay below the edge.
+    trench = (X > 0.30) & (X < 0.36)
+    previous = flat(0.104)
+    edge = lambda x: 0.094 if 0.30 < x < 0.36 else 0.103  # noqa: E731
+    measured = Profile(X, np.where(trench, 0.094, 0.1035))
+    events = detect(measured, previous, pass_log(edge))
+    assert [e.x_range_m[0] for e in events] == [pytest.approx(0.36, abs=0.005)]
+    shallow = lambda x: 0.101 if 0.30 < x < 0.36 else 0.103  # noqa: E731 (3 mm: no slump)
+    assert detect(Profile(X, np.where(trench, 0.101, 0.1035)), previous, pass_log(shallow)) == []
+
+
+def test_material_standing_well_above_the_edge_is_inflow_not_the_pile():
+    measured = Profile(X, np.where(DIP, 0.1055, 0.100))  # 5.5 mm above the edge: a collapse's case
     assert detect(measured, PREVIOUS, pass_log(EDGE)) == []
+
+
+def test_the_carried_pile_grows_with_the_cut_and_shrinks_with_what_is_left_never_below_zero():
+    cut = np.array([0.004, 0.004, 0.0, 0.0, 0.0])
+    left = np.array([0.0, 0.0, 0.003, 0.006, 0.0])
+    assert carried_pile_m2(cut, left, 0.01) == pytest.approx([4e-5, 8e-5, 5e-5, 0.0, 0.0])
 
 
 def test_material_that_came_back_above_a_cutting_edge_is_no_shift():
@@ -77,7 +111,7 @@ def test_the_pile_where_the_tool_lifts_out_at_the_pass_end_is_not_judged():
 
 
 def test_the_peak_shift_of_the_nearest_desired_hill_is_reported_as_evidence():
-    previous = hill(0.40, base=0.095)
+    previous = Profile(X, np.where(X < 0.30, 0.104, hill(0.40, base=0.095).z_m))  # cut: a pile
     measured = Profile(X, np.maximum(hill(0.415, base=0.095).z_m, 0.100))  # pushed forward
     edge = lambda x: max(float(hill(0.40, base=0.095).height_at(x)) + 0.003, 0.100)  # noqa: E731
     events = detect(measured, previous, pass_log(edge), desired=hill(0.40, base=0.095))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from skillgrade.behaviours.monitors.collapse import CollapseMonitor
+from skillgrade.behaviours.monitors.collapse import CollapseMonitor, split_at_saddles
 from skillgrade.task.schema import CollapseMonitorSpec
 from skillgrade.world_model import blackboard as wm
 from skillgrade.world_model.blackboard import BoardAccess, TaskState
@@ -68,3 +68,18 @@ def test_reports_once_per_iteration_and_never_fails():
     tick(monitor)
     tick(monitor)
     assert len(BoardAccess("r", read=(wm.EVENTS,)).get(wm.EVENTS)) == 1
+
+
+def test_the_failures_of_two_faces_in_one_stretch_of_inflow_are_two_collapses():
+    z = np.full_like(X, 0.100)
+    z += 0.012 * np.exp(-0.5 * ((X - 0.30) / 0.015) ** 2) + 0.012 * np.exp(-0.5 * ((X - 0.42) / 0.015) ** 2)
+    z[(X > 0.25) & (X < 0.47)] = np.maximum(z[(X > 0.25) & (X < 0.47)], 0.1035)  # never below min_rise between
+    first, second = detect(Profile(X, z), pass_log())
+    assert first.x_range_m[0] < 0.30 < first.x_range_m[1] < 0.42  # each holds one face's foot
+    assert 0.30 < second.x_range_m[0] < 0.42 < second.x_range_m[1]
+
+
+def test_a_stretch_is_split_only_where_it_thins_below_the_ratio_of_both_peaks():
+    rise = np.array([0.0, 0.01, 0.004, 0.01, 0.0])
+    assert split_at_saddles(rise, 1, 4, 0.5) == [(1, 2), (2, 4)]
+    assert split_at_saddles(rise, 1, 4, 0.3) == [(1, 4)]
