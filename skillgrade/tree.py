@@ -150,7 +150,7 @@ def build_tree(
     iteration = Sequence("iteration", memory=True, children=[
         Observe(backend.sensor, ctx.line_y_m, levelled_band_m(task, registry)),
         monitors,
-        Assess(task.termination, task.metrics, backend.clock, metrics, recovery=bool(task.recovery.entries())),
+        Assess(task.termination, task.metrics, backend.clock, metrics, recovery=bool(recoveries or adapt)),
         Selector("stop or work", memory=True, children=[
             IsDone(),
             Sequence("execute", memory=True, children=[
