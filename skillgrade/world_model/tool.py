@@ -57,6 +57,14 @@ class ToolGeometry:
         if self.mount_offset_m < 0 or self.mass_kg < 0:
             raise ValueError("mount_offset_m and mass_kg must not be negative")
 
+    def x_reach_m(self, psi_rad: float = 0.0) -> tuple[float, float]:
+        """How far (m) the plate reaches behind and ahead of ``p_control`` along x at the yaw
+        ``psi_rad`` (rad), at any plate angle: the trailing edge's ends lie ``width/2 sin|psi|``
+        to either side of it in x, and the plate rises from that edge by at most its length along
+        its normal, ``length cos psi`` in x. A square plate: ``(0, length)``."""
+        side = 0.5 * self.width_m * math.sin(abs(psi_rad))
+        return side, self.length_m * math.cos(psi_rad) + side
+
 
 @dataclass(frozen=True)
 class ToolPose:

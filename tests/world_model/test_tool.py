@@ -34,3 +34,12 @@ def test_toward_interpolates_every_coordinate():
     assert a.toward(b, 0.0) == a and a.toward(b, 1.0) == b
     mid = a.toward(b, 0.5)
     assert (mid.x_m, mid.y_m, mid.z_m, mid.theta_rad) == pytest.approx((0.2, 0.4, 0.15, 0.6))
+
+
+def test_a_yawed_plate_reaches_further_along_x_on_both_sides():
+    plate = ToolGeometry(width_m=0.15, length_m=0.10)
+    assert plate.x_reach_m(0.0) == (0.0, 0.10)
+    behind, ahead = plate.x_reach_m(math.radians(45))
+    assert behind == pytest.approx(0.075 * math.sqrt(0.5))
+    assert ahead == pytest.approx(0.10 * math.sqrt(0.5) + 0.075 * math.sqrt(0.5))
+    assert plate.x_reach_m(math.radians(-45)) == pytest.approx((behind, ahead))

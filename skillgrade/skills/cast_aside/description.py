@@ -18,8 +18,12 @@ Trigger, on the whole profile (one stretch), most urgent first:
   than its own toe. A collapse that starts further back, or on a face the plan says the material
   cannot hold (which explains it), has another cause.
 
-It may run twice on the profile (:attr:`RecoveryRole.attempts`): the second answers a flow-back
-that the first cast did not prevent.
+It runs once on the profile (:attr:`RecoveryRole.attempts`): a yawed plate sweeps only
+``width cos(yaw)`` of the track and leaves a strip of its band uncut, which the next square pass
+must take. Early, on the full excess, the cast outweighs that (Experiment 2, S2 profile 1: PE
+26.2 mm after a cast first pass against 33.5 mm after a square one); late, on a profile nearly
+graded, it does not (the same run with a second cast at iteration 3, on a flow-back: 10.9 mm before
+it, 13.3 mm after).
 """
 
 from __future__ import annotations
@@ -87,5 +91,5 @@ CAST_ASIDE = SkillDescription(
     tool_yaw_rad=pass_yaw_rad,
     removes_only=True,
     preconditions=(PE_ABOVE_OBJECTIVE, EXCESS_LEFT),
-    recovery=RecoveryRole(find=casting_called_for, moves_robot=True, attempts=2, priority=2),
+    recovery=RecoveryRole(find=casting_called_for, moves_robot=True, attempts=1, priority=2),
 )

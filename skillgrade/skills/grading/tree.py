@@ -48,7 +48,8 @@ Sequence = py_trees.composites.Sequence
 #: Height above the measured surface at which the plate starts the pass (m).
 START_CLEARANCE_M = 0.003
 
-#: Distance the plate keeps from the box walls at the pass ends (m).
+#: Distance the plate keeps from the box walls at the pass ends (m): its whole footprint, a yawed
+#: plate's corners included (``ToolGeometry.x_reach_m``).
 WALL_CLEARANCE_M = 0.02
 
 
@@ -76,6 +77,7 @@ def build_pass(
     once, e.g. loading material), ``in_cycle`` (every control cycle, after the speed rule and
     before the motion command) and ``before_retreat`` (once, when the pass is complete)."""
     goals = _Goals(ctx, params)
+    behind_m, ahead_m = ctx.tool.x_reach_m(params.signed_yaw_rad)
     cycle = Sequence(
         "control cycle",
         memory=False,
@@ -97,7 +99,7 @@ def build_pass(
         memory=True,
         children=[
             StartPass(ctx.line_y_m, target, params.run_in, params.run_out,
-                      x_min_m=WALL_CLEARANCE_M, x_max_m=ctx.box_length_m - ctx.tool.length_m - WALL_CLEARANCE_M,
+                      x_min_m=WALL_CLEARANCE_M + behind_m, x_max_m=ctx.box_length_m - ahead_m - WALL_CLEARANCE_M,
                       yaw_rad=params.signed_yaw_rad, span=span),
             *before_approach,
             Sequence("approach", memory=True, children=[

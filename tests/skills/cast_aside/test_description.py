@@ -43,10 +43,10 @@ def test_it_casts_when_the_end_pile_flows_back_into_the_last_plate_length():
     assert CAST_ASIDE.recovery.find(world(0.001, [inside], iteration=3)) == []  # starts too far back
 
 
-def test_it_yaws_the_plate_and_may_run_twice_on_the_profile():
+def test_it_yaws_the_plate_and_runs_once_on_the_profile():
     assert CAST_ASIDE.tool_yaw_rad(CastAsideParams()) == math.radians(45)
     assert CAST_ASIDE.tool_yaw_rad(CastAsideParams(cast_side="right")) == -math.radians(45)
-    assert CAST_ASIDE.recovery.attempts == 2 and CAST_ASIDE.removes_only
+    assert CAST_ASIDE.recovery.attempts == 1 and CAST_ASIDE.removes_only
 
 
 def test_a_collapse_on_a_face_the_material_cannot_hold_is_not_read_as_flow_back():
