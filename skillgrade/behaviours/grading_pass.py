@@ -109,13 +109,34 @@ class StartPass(py_trees.behaviour.Behaviour):
         return Status.SUCCESS
 
 
+#: A pass whose tool has not advanced this far along x (m) ...
+STALL_ADVANCE_M = 0.001
+#: ... in this long on the clock (s) has stalled: the arm is held (a joint at its torque limit in a
+#: heap it cannot push, or a pose it cannot take) and would push there for ever; the pass ends.
+STALL_TIME_S = 10.0
+
+
 class PassComplete(py_trees.behaviour.Behaviour):
-    """SUCCESS once the measured p_control is at or beyond the pass end, else FAILURE."""
+    """SUCCESS once the measured p_control is at or beyond the pass end, or once it has stalled
+    (advanced less than :data:`STALL_ADVANCE_M` in :data:`STALL_TIME_S`, saying where in its
+    feedback); else FAILURE."""
 
     def __init__(self, name: str = "pass complete?") -> None:
         super().__init__(name)
         self.board = BoardAccess(name, read=(keys.PASS_PLAN, keys.TOOL_STATE))
+        self._plan: keys.PassPlan | None = None
+        self._mark = (0.0, -float("inf"))  # (t_s, x_m) of the last advance
 
     def update(self) -> Status:
-        done = self.board.get(keys.TOOL_STATE).pose.x_m >= self.board.get(keys.PASS_PLAN).x_end_m
-        return Status.SUCCESS if done else Status.FAILURE
+        state, plan = self.board.get(keys.TOOL_STATE), self.board.get(keys.PASS_PLAN)
+        x = state.pose.x_m
+        if x >= plan.x_end_m:
+            return Status.SUCCESS
+        if plan is not self._plan:
+            self._plan, self._mark = plan, (state.t_s, x)
+        if x - self._mark[1] >= STALL_ADVANCE_M:
+            self._mark = (state.t_s, x)
+        elif state.t_s - self._mark[0] >= STALL_TIME_S:
+            self.feedback_message = f"stalled at x = {x:.3f} m: no advance in {STALL_TIME_S:.0f} s"
+            return Status.SUCCESS
+        return Status.FAILURE

@@ -44,3 +44,20 @@ def test_the_pass_runs_in_and_out_past_the_profile_within_the_box():
     tick(StartPass(line_y_m=0.33, run_in_m=0.5, run_out_m=0.5, x_min_m=0.02, x_max_m=0.8))
     plan = BoardAccess("r2", read=(keys.PASS_PLAN,)).get(keys.PASS_PLAN)
     assert (plan.x_start_m, plan.x_end_m) == (0.02, 0.8)
+
+
+def test_a_pass_whose_tool_stops_advancing_ends_as_stalled():
+    from skillgrade.behaviours.grading_pass import STALL_TIME_S
+
+    plan = keys.PassPlan(1, 0.10, 0.60, 0.33, flat(0.1))
+    complete = PassComplete()
+    for t_s, x_m in ((0.0, 0.30), (5.0, 0.3005), (9.9, 0.3009)):
+        board_with(pass_plan=plan, tool_state=tool_state(x_m=x_m, t_s=t_s))
+        assert tick(complete).name == "FAILURE"
+    board_with(pass_plan=plan, tool_state=tool_state(x_m=0.3009, t_s=STALL_TIME_S))
+    assert tick(complete).name == "SUCCESS" and "stalled at x = 0.301 m" in complete.feedback_message
+    # a tool that keeps advancing, however slowly, is not stalled
+    moving = PassComplete()
+    for step in range(40):
+        board_with(pass_plan=plan, tool_state=tool_state(x_m=0.30 + 0.0011 * step, t_s=9.0 * step))
+        assert tick(moving).name == "FAILURE"
