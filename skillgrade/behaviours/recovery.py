@@ -133,6 +133,7 @@ class AdoptWorkingTarget(py_trees.behaviour.Behaviour):
         if state.pe_history_m:
             state.pe_history_m[-1] = profile_error(self.board.get(wm.MEASURED_PROFILE), target)
         self.board.set(wm.TASK_STATE, state)
-        self.feedback_message = f"working target: the material's stable profile on {len(self.board.get(wm.RECOVERY))} stretch(es)"
+        count = len(self.board.get(wm.RECOVERY))
+        self.feedback_message = f"working target: the material's stable profile on {count} stretch(es)"
         return Status.SUCCESS
 

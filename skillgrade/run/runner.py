@@ -95,7 +95,8 @@ class Runner:
         self.recorder = TelemetryRecorder()
         self.board = BoardAccess(
             "runner",
-            read=(wm.TASK_STATE, wm.HISTORY, wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.TARGET_PROFILE, wm.EVENTS, wm.MEASURED_HEIGHT_MAP),
+            read=(wm.TASK_STATE, wm.HISTORY, wm.MEASURED_PROFILE, wm.DESIRED_PROFILE, wm.TARGET_PROFILE, wm.EVENTS,
+                  wm.MEASURED_HEIGHT_MAP),
         )
         write_plan(self.folder.root, self.plan)
         self.summary = SummaryBuilder(task, self.board, self.plan)

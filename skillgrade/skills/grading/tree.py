@@ -30,7 +30,9 @@ import py_trees
 
 from skillgrade.behaviours import keys
 from skillgrade.behaviours.angle import AngleRule
-from skillgrade.behaviours.grading_pass import PassComplete, SpanRule, StartPass, TargetRule, desired_target, whole_profile
+from skillgrade.behaviours.grading_pass import (
+    PassComplete, SpanRule, StartPass, TargetRule, desired_target, whole_profile,
+)
 from skillgrade.behaviours.insertion import InsertionRule
 from skillgrade.behaviours.lookup import measured_height_at
 from skillgrade.behaviours.motion import TrackRules, move_to
