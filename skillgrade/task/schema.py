@@ -15,14 +15,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import MISSING
-from typing import Annotated, Any, Literal, Union
+from typing import Any, Literal
 
 import numpy as np
-from pydantic import Discriminator, Field, Tag, create_model, model_validator
+from pydantic import Field, create_model, model_validator
 
 from skillgrade.sim.materials import PRESETS, Material, numeric_fields
 from skillgrade.skills.base import Objectives, StrictModel
 from skillgrade.skills.registry import SkillRegistry
+from skillgrade.task.entries import RecoverySpec, entry_union
 from skillgrade.task.errors import FieldValueError
 from skillgrade.task.fill import BedFill, FillSpec, FullFill
 from skillgrade.task.profiles import DesiredSpec, InitialSpec
@@ -256,33 +257,6 @@ class OutputSpec(StrictModel):
     plots: bool = True
 
 
-class RecoverySpec(StrictModel):
-    """Whether the tree acts on what its monitors and the feasibility plan say (issue 16), and with
-    which recovery skills (:class:`~skillgrade.skills.base.RecoveryRole`).
-
-    On by default: a new task recovers. The paper's tasks turn it off, since they reproduce the
-    paper, whose loop only repeats its skill (Sec. IV-B)."""
-
-    enabled: bool = Field(True, description="offer the recovery skills before stopping for no progress")
-    skills: list[Any] = Field(default_factory=list, description="the recovery skills, most urgent first")
-
-    def entries(self) -> list[SkillEntry]:
-        """The recovery skills the tree offers: none when recovery is off."""
-        return list(self.skills) if self.enabled else []
-
-
-class SkillEntry(StrictModel):
-    """One entry of ``skills``: a single key, the skill's name, holding its parameter block."""
-
-    @property
-    def name(self) -> str:
-        return next(iter(type(self).model_fields))
-
-    @property
-    def params(self) -> StrictModel:
-        return getattr(self, self.name)
-
-
 class TaskBase(StrictModel):
     """Everything a task declares but its skills (see :func:`task_model`)."""
 
@@ -377,32 +351,6 @@ class TaskBase(StrictModel):
         return self.output.dir or f"runs/{self.name}"
 
 
-def _skill_name(value: Any) -> str | None:
-    if isinstance(value, dict) and len(value) == 1:
-        return next(iter(value))
-    if isinstance(value, SkillEntry):
-        return value.name
-    return None
-
-
-def _entry_union(descriptions: list, error: str) -> Any:
-    """The discriminated union of one-key entries, one per skill in ``descriptions``."""
-    entries = [
-        Annotated[
-            create_model(
-                f"{d.name.title().replace('_', '')}Entry",
-                __base__=SkillEntry,
-                __doc__=d.summary,
-                **{d.name: (d.params, Field(default_factory=d.params))},
-            ),
-            Tag(d.name),
-        ]
-        for d in descriptions
-    ]
-    union = Union[tuple(entries)]  # noqa: UP007 - built at run time from the registry
-    return Annotated[union, Discriminator(_skill_name, custom_error_type="unknown_skill", custom_error_message=error)]
-
-
 def task_model(registry: SkillRegistry) -> type[TaskBase]:
     """The Task model whose ``skills`` accept exactly the working skills in ``registry`` and whose
     ``recovery.skills`` its recovery skills (every registered recovery, with its defaults, when a
@@ -411,12 +359,12 @@ def task_model(registry: SkillRegistry) -> type[TaskBase]:
     recoveries = sorted((d for d in registry if d.recovery is not None), key=lambda d: (d.recovery.priority, d.name))
     if not working:
         raise ValueError("the skill registry is empty: is skillgrade installed?")
-    entry_type = _entry_union(working, "expected one registered skill name as the only key")
+    entry_type = entry_union(working, "expected one registered skill name as the only key")
     fields: dict[str, Any] = {
         "skills": (list[entry_type], Field(min_length=1, description="skills the tree may run")),
     }
     if recoveries:
-        recovery_entry = _entry_union(recoveries, "expected one registered recovery skill name as the only key")
+        recovery_entry = entry_union(recoveries, "expected one registered recovery skill name as the only key")
         recovery_model = create_model(
             "Recovery",
             __base__=RecoverySpec,

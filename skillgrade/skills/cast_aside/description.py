@@ -33,7 +33,7 @@ import math
 import numpy as np
 from pydantic import Field
 
-from skillgrade.skills.base import Precondition, RecoveryRole, SkillDescription, Stretch, WorldSnapshot
+from skillgrade.skills.base import RecoveryRole, SkillDescription, Stretch, WorldSnapshot
 from skillgrade.skills.conditions import PE_ABOVE_OBJECTIVE
 from skillgrade.skills.grading.description import EXCESS_LEFT
 from skillgrade.skills.side_cast import SideCastParams, pass_yaw_rad
